@@ -1,0 +1,15 @@
+# mcdt_add_benchmark(<name> SOURCES <src>... [LIBRARIES <lib>...])
+# Benchmarks are programs, not tests: run them by hand (see docs/results.md).
+function(mcdt_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE mcdt::sdk benchmark::benchmark ${ARG_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE MCDT_PLUGIN_DIR="${MCDT_PLUGIN_OUTPUT_DIR}")
+endfunction()
+
+file(GLOB _bench_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT _bench_lists)
+foreach(_list ${_bench_lists})
+  get_filename_component(_dir ${_list} DIRECTORY)
+  add_subdirectory(${_dir})
+endforeach()

@@ -1,0 +1,6 @@
+file(GLOB _example_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+list(SORT _example_lists)
+foreach(_list ${_example_lists})
+  get_filename_component(_dir ${_list} DIRECTORY)
+  add_subdirectory(${_dir})
+endforeach()

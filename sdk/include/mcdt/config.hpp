@@ -1,0 +1,43 @@
+#pragma once
+/// \file
+/// Loading YAML: pipeline files (one robot's graph) and fleet files (several robots plus
+/// the world and the transport). See docs/yaml-format.md for the format.
+///
+/// Everything is checked before anything runs: unknown keys (with did-you-mean), types
+/// and ranges of parameters against the plugins' descriptors, unknown plugins (listing
+/// the known ones), unconnected required ports, port type mismatches, and cycles that
+/// are not marked feedback. All errors are collected, each with file:line:col, the node
+/// and the plugin.
+///
+/// \code
+///   mcdt::PluginRegistry reg;
+///   reg.load_default_paths();
+///   mcdt::Diagnostics diags;
+///   auto spec = mcdt::load_config_file("pipelines/demo.yaml", reg, diags);
+///   if (!spec) { std::cerr << diags.str(); return 1; }
+/// \endcode
+
+#include <string>
+
+#include "mcdt/diagnostics.hpp"
+#include "mcdt/pipeline_spec.hpp"
+#include "mcdt/plugin_host.hpp"
+#include "mcdt/status.hpp"
+
+namespace mcdt {
+
+/// Loads a pipeline or fleet file (told apart by its top-level `pipeline:` or `fleet:`
+/// key). `plugin_paths:` in the file are loaded into `registry` first. On failure the
+/// Status summarises and `diags` holds every error.
+Result<PipelineSpec> load_config_file(const std::string& path, PluginRegistry& registry,
+                                      Diagnostics& diags);
+
+/// Same, from YAML text; `name` stands for the file name in messages.
+Result<PipelineSpec> load_config_string(const std::string& yaml, const std::string& name,
+                                        PluginRegistry& registry, Diagnostics& diags);
+
+/// Checks a spec built in code (ports, types, cycles, parameters) and fills in default
+/// parameters; used by the loaders and by Engine::from_spec.
+Status validate_spec(PipelineSpec& spec, const PluginRegistry& registry, Diagnostics& diags);
+
+}  // namespace mcdt
