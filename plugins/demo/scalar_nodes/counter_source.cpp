@@ -1,0 +1,37 @@
+#include "scalar_nodes.hpp"
+
+#include <mcdt/messages/scalar.hpp>
+
+namespace mcdt::demo {
+
+NodeDescriptor CounterSource::describe() {
+  return NodeDescriptor("counter_source", NodeKind::kSource,
+                        "Emits an arithmetic sequence on every clock tick (set tick_hz on the node).")
+      .output<Scalar>("out", "the next value of the sequence")
+      .param({"start", ParamType::kDouble, 0.0, -1e12, 1e12, {}, {}, "first value"})
+      .param({"step", ParamType::kDouble, 1.0, -1e12, 1e12, {}, {}, "increment per tick"})
+      .param({"count", ParamType::kInt, std::int64_t{0}, 0.0, 1e12, {}, {},
+              "number of values before end of stream (0: unbounded)"});
+}
+
+Status CounterSource::open(const Params& params, const NodeContext&) {
+  next_ = params.get<double>("start");
+  step_ = params.get<double>("step");
+  remaining_ = params.get<std::int64_t>("count");
+  unbounded_ = remaining_ == 0;
+  return OkStatus();
+}
+
+Status CounterSource::process(ProcessContext& ctx) {
+  if (!ctx.is_tick()) return ctx.did_not_run("counter_source only runs on its clock");
+  if (!unbounded_ && remaining_-- <= 0) {
+    ctx.end_of_stream();
+    return ctx.did_not_run("sequence finished");
+  }
+  ctx.emit("out", Scalar{next_});
+  next_ += step_;
+  if (!unbounded_ && remaining_ == 0) ctx.end_of_stream();
+  return OkStatus();
+}
+
+}  // namespace mcdt::demo

@@ -1,0 +1,32 @@
+#include "scalar_nodes.hpp"
+
+#include <cmath>
+
+#include <mcdt/messages/scalar.hpp>
+
+namespace mcdt::demo {
+
+NodeDescriptor Gain::describe() {
+  return NodeDescriptor("gain", NodeKind::kFilter, "Scales a scalar: out = gain * in + offset.")
+      .input<Scalar>("in", "value to scale")
+      .output<Scalar>("out", "scaled value, same stamp as the input")
+      .param({"gain", ParamType::kDouble, 1.0, -1e9, 1e9, {}, {}, "multiplier (unitless)"})
+      .param({"offset", ParamType::kDouble, 0.0, -1e12, 1e12, {}, {}, "added after scaling"});
+}
+
+Status Gain::open(const Params& params, const NodeContext&) {
+  gain_ = params.get<double>("gain");
+  offset_ = params.get<double>("offset");
+  return OkStatus();
+}
+
+Status Gain::process(ProcessContext& ctx) {
+  const Scalar* in = ctx.get<Scalar>("in");
+  if (!in) return ctx.did_not_run("no input");
+  if (!std::isfinite(in->value))
+    return InvalidArgument("input value is not finite (" + std::to_string(in->value) + ")");
+  ctx.emit("out", Scalar{gain_ * in->value + offset_});
+  return OkStatus();
+}
+
+}  // namespace mcdt::demo

@@ -1,0 +1,115 @@
+// Diagnostics: configuration errors with their place in the file.
+#include "mcdt/diagnostics.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+namespace mcdt {
+
+std::string SourceMark::str() const {
+  std::string out = file;
+  if (line > 0) {
+    if (!out.empty()) out += ':';
+    out += std::to_string(line);
+    if (column > 0) out += ':' + std::to_string(column);
+  }
+  return out;
+}
+
+std::string Diagnostic::str() const {
+  std::string out;
+  const std::string where = mark.str();
+  if (!where.empty()) out += where + ": ";
+  out += severity == Severity::kError ? "error: " : "warning: ";
+  if (!node.empty()) {
+    out += "node '" + node + "'";
+    if (!plugin.empty()) out += " (plugin '" + plugin + "')";
+    out += ": ";
+  } else if (!plugin.empty()) {
+    out += "plugin '" + plugin + "': ";
+  }
+  out += message;
+  return out;
+}
+
+void Diagnostics::error(SourceMark mark, std::string message, std::string node, std::string plugin) {
+  items_.push_back({Diagnostic::Severity::kError, std::move(mark), std::move(node), std::move(plugin),
+                    std::move(message)});
+}
+
+void Diagnostics::warning(SourceMark mark, std::string message, std::string node, std::string plugin) {
+  items_.push_back({Diagnostic::Severity::kWarning, std::move(mark), std::move(node), std::move(plugin),
+                    std::move(message)});
+}
+
+bool Diagnostics::has_errors() const {
+  return std::any_of(items_.begin(), items_.end(),
+                     [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; });
+}
+
+void Diagnostics::append(const Diagnostics& other) {
+  items_.insert(items_.end(), other.items_.begin(), other.items_.end());
+}
+
+std::string Diagnostics::str() const {
+  std::string out;
+  for (const auto& d : items_) out += d.str() + "\n";
+  return out;
+}
+
+namespace {
+
+std::string lower(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+}  // namespace
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.empty()) return {};
+  const std::string w = lower(word);
+  // Allowed distance grows with the word: 1 for short words, up to a third of the length.
+  const std::size_t limit = std::max<std::size_t>(1, std::min<std::size_t>(3, (w.size() + 2) / 3));
+  std::string best;
+  std::size_t best_d = limit + 1;
+  for (const auto& c : candidates) {
+    if (c == word) continue;
+    const std::string lc = lower(c);
+    std::size_t dist = edit_distance(w, lc);
+    if (lc == w) dist = 0;  // differs only by case
+    if (dist < best_d) {
+      best_d = dist;
+      best = c;
+    }
+  }
+  if (!best.empty()) return best;
+  // A prefix or suffix of a longer candidate ("det" for "detector") is a good guess too.
+  if (w.size() >= 3) {
+    for (const auto& c : candidates) {
+      const std::string lc = lower(c);
+      if (lc.size() > w.size() && (lc.compare(0, w.size(), w) == 0)) return c;
+    }
+  }
+  return {};
+}
+
+}  // namespace mcdt
