@@ -36,6 +36,20 @@ Result<PipelineSpec> load_config_file(const std::string& path, PluginRegistry& r
 Result<PipelineSpec> load_config_string(const std::string& yaml, const std::string& name,
                                         PluginRegistry& registry, Diagnostics& diags);
 
+/// Applies an overlay file to a loaded spec: a small YAML that changes a few things of a
+/// pipeline or fleet without copying it (the paper's ablations are overlays):
+///
+///     overlay: no_spbc
+///     overrides:
+///       "*/bias.plugin": no_bias      # replace a node's type (its params reset to defaults)
+///       "mav1/rx.loss": 1.0           # set a parameter
+///
+/// Keys are "<node>.<param>" or "<node>.plugin"; the node may be qualified
+/// ("mav1/rx") and the robot part may be "*" (every robot that has that node). The spec
+/// is validated again afterwards. Errors name the overlay's file:line:col.
+Status apply_overlay_file(PipelineSpec& spec, const std::string& overlay_path, const PluginRegistry& registry,
+                          Diagnostics& diags);
+
 /// Checks a spec built in code (ports, types, cycles, parameters) and fills in default
 /// parameters; used by the loaders and by Engine::from_spec.
 Status validate_spec(PipelineSpec& spec, const PluginRegistry& registry, Diagnostics& diags);

@@ -1,0 +1,65 @@
+# One drone's pipeline: Algorithm 1 of the paper (Price et al. 2018), in simulation.
+#
+#   view ──> detector ──> b2w ──> tracker ──> roi ──(feedback)──> detector
+#                          ^  \        ^   \
+#               bias ──(fb)┘   └─> bus  rx  └──> controller ──> world
+#
+# It is instantiated once per robot by a fleet file (two_drones_*.yaml); `world/...`
+# names the fleet's shared nodes, and `accept: own | others` picks packets by robot id.
+pipeline: drone
+nodes:
+  # Step 1: the detector looks at the ROI chosen last step; busy 257 ms (3.89 Hz), so
+  # frames arriving meanwhile are skipped and counted.
+  - name: detector
+    plugin: sim_ssd
+    service_time_ms: 257
+    inputs:
+      view: {from: world/sim.view, accept: own}
+      roi: {from: roi.roi, feedback: true, max_staleness_ms: 2000}
+
+  # Step 1b: boxes -> world measurements with covariance, self-pose bias removed.
+  - name: b2w
+    plugin: box_to_world
+    inputs:
+      detections: detector.detections
+      pose: {from: world/sim.pose, accept: own}
+      camera: {from: world/sim.camera, accept: own}
+      bias: {from: bias.bias, feedback: true}
+
+  # Steps 2-3: the other robots' measurements, through this robot's own link.
+  - name: rx
+    plugin: measurement_link
+    params: {latency_ms: 20, jitter_ms: 10, loss: 0.0}
+    inputs:
+      in: {from: world/bus.out, policy: queue, size: 64, accept: others}
+
+  # Steps 4-7: EKF with the exponentially decelerating model, all measurements fused in
+  # capture-time order (late ones re-filtered).
+  - name: tracker
+    plugin: ekf_decel
+    inputs:
+      measurements: {from: [b2w.measurements, rx.out], policy: queue, size: 64}
+
+  # Steps 8-9: the next ROI from the prediction.
+  - name: roi
+    plugin: active_roi
+    inputs:
+      track: tracker.track
+      pose: {from: world/sim.pose, accept: own}
+      camera: {from: world/sim.camera, accept: own}
+
+  # Step 10: self-pose bias from own measurements against the fused estimate.
+  - name: bias
+    plugin: spbc
+    inputs:
+      measurements: b2w.measurements
+      track: {from: tracker.track, feedback: true}
+
+  # Formation: distance, altitude, heading; teammate avoidance.
+  - name: controller
+    plugin: formation
+    params: {distance: 8.0, altitude: 8.0}
+    inputs:
+      track: tracker.track
+      pose: {from: world/sim.pose, accept: own}
+      teammates: {from: world/sim.pose, accept: others}

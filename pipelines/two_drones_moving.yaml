@@ -1,0 +1,24 @@
+# The paper's moving-person experiment in simulation: two drones, D_per = 8 m,
+# H_mav = 8 m, a person walking the outline of a north-aligned 3 m square, 120 s.
+#
+#   build/bin/mcdt run pipelines/two_drones_moving.yaml
+fleet: two_drones_moving
+mode: deterministic
+seed: 1
+duration_s: 120
+world:
+  nodes:
+    - name: sim
+      plugin: sim_world
+      tick_hz: 40
+      params: {scenario: square, robot_ids: [1, 2]}
+      inputs:
+        commands: {from: "*/controller.command", policy: queue, size: 64}
+    # Every robot's measurements meet here; each robot's `rx` link takes the others'.
+    - name: bus
+      plugin: measurement_link
+      inputs:
+        in: {from: "*/b2w.measurements", policy: queue, size: 64}
+robots:
+  - {name: mav1, id: 1, pipeline: drone.yaml}
+  - {name: mav2, id: 2, pipeline: drone.yaml}

@@ -1,0 +1,94 @@
+#include "formation_node.hpp"
+
+#include <cmath>
+
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/track.hpp>
+
+namespace mcdt::control {
+
+namespace {
+ParamSpec number(const char* name, double def, double lo, double hi, const char* doc) {
+  return ParamSpec{name, ParamType::kDouble, def, lo, hi, {}, {}, doc};
+}
+Eigen::Vector3d saturate(const Eigen::Vector3d& v, double max_norm) {
+  const double n = v.norm();
+  return n > max_norm ? Eigen::Vector3d(v * (max_norm / n)) : v;
+}
+}  // namespace
+
+NodeDescriptor FormationNode::describe() {
+  return NodeDescriptor("formation", NodeKind::kController,
+                        "Holds distance and altitude to the tracked person, faces it, avoids teammates.")
+      .input<Track>("track", "fused person estimate")
+      .input<PoseWithCovariance>("pose", "own self-pose")
+      .optional_input<PoseWithCovariance>("teammates", "other robots' self-poses, by stamp.robot_id")
+      .output<ControlCommand>("command", "world velocity and yaw rate, stamped with this robot's id")
+      .param(number("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
+      .param(number("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
+      .param(number("gain", 0.5, 0.0, 10.0, "proportional gain position error -> velocity, 1/s"))
+      .param(number("max_speed", 2.0, 0.0, 30.0, "velocity command limit, m/s"))
+      .param(number("yaw_gain", 1.5, 0.0, 20.0, "yaw error -> yaw rate, 1/s"))
+      .param(number("max_yaw_rate", 1.0, 0.0, 10.0, "yaw-rate limit, rad/s"))
+      .param(number("max_follow_std", 2.0, 0.0, 1e3, "follow only while the horizontal position stddev is below, m"))
+      .param(number("avoid_radius", 4.0, 0.0, 100.0, "teammates closer than this repel, m"))
+      .param(number("avoid_gain", 1.0, 0.0, 100.0, "repulsion per metre of intrusion, m/s per m"))
+      .param(number("avoid_max", 1.5, 0.0, 30.0, "repulsion limit, m/s"));
+}
+
+Status FormationNode::open(const Params& p, const NodeContext& context) {
+  distance_ = p.get<double>("distance");
+  altitude_ = p.get<double>("altitude");
+  gain_ = p.get<double>("gain");
+  max_speed_ = p.get<double>("max_speed");
+  yaw_gain_ = p.get<double>("yaw_gain");
+  max_yaw_rate_ = p.get<double>("max_yaw_rate");
+  max_follow_std_ = p.get<double>("max_follow_std");
+  avoid_radius_ = p.get<double>("avoid_radius");
+  avoid_gain_ = p.get<double>("avoid_gain");
+  avoid_max_ = p.get<double>("avoid_max");
+  robot_id_ = context.robot_id;
+  return OkStatus();
+}
+
+Status FormationNode::process(ProcessContext& ctx) {
+  // The newest teammate pose (any robot); over successive runs every teammate is seen.
+  if (const Packet mate = ctx.input("teammates")) {
+    const auto* p = mate.get<PoseWithCovariance>();
+    if (p && mate.stamp().robot_id != robot_id_ && p->pose.position.allFinite())
+      teammates_[mate.stamp().robot_id] = p->pose.position;
+  }
+  const Track* track = ctx.get<Track>("track");
+  const PoseWithCovariance* pose = ctx.get<PoseWithCovariance>("pose");
+  if (!track || !pose) return ctx.did_not_run("waiting for track and pose");
+  if (!track->state.allFinite() || !pose->pose.position.allFinite())
+    return InvalidArgument("non-finite track or pose");
+
+  ControlCommand cmd;
+  const Eigen::Vector3d self = pose->pose.position;
+  const double horizontal_std = std::sqrt(track->covariance(0, 0) + track->covariance(1, 1));
+  const bool follow = track->initialized && horizontal_std < max_follow_std_;
+  if (follow) {
+    const Eigen::Vector3d person = track->state.head<3>();
+    Eigen::Vector2d away = (self - person).head<2>();
+    if (away.norm() < 1e-6) away = Eigen::Vector2d(1, 0);
+    const Eigen::Vector2d goal_xy = person.head<2>() + distance_ * away.normalized();
+    const Eigen::Vector3d goal(goal_xy.x(), goal_xy.y(), altitude_);
+    cmd.velocity = saturate(gain_ * (goal - self), max_speed_);
+    const double yaw_wanted = std::atan2(person.y() - self.y(), person.x() - self.x());
+    const double yaw_error = std::remainder(yaw_wanted - pose->pose.rpy.z(), 2 * M_PI);
+    cmd.yaw_rate = std::clamp(yaw_gain_ * yaw_error, -max_yaw_rate_, max_yaw_rate_);
+  }
+  Eigen::Vector3d repulsion = Eigen::Vector3d::Zero();
+  for (const auto& [id, p] : teammates_) {
+    const Eigen::Vector3d d = self - p;
+    const double dist = d.norm();
+    if (dist < avoid_radius_ && dist > 1e-6) repulsion += avoid_gain_ * (avoid_radius_ - dist) * d / dist;
+  }
+  cmd.velocity += saturate(repulsion, avoid_max_);
+  ctx.emit("command", cmd, Stamp{ctx.stamp().capture_time, ctx.stamp().sequence, robot_id_});
+  return OkStatus();
+}
+
+}  // namespace mcdt::control

@@ -1,0 +1,119 @@
+#include "sim_ssd_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <mcdt/messages/detections.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/sim.hpp>
+
+namespace mcdt::sim {
+
+namespace {
+ParamSpec number(const char* name, double def, double lo, double hi, const char* doc) {
+  return ParamSpec{name, ParamType::kDouble, def, lo, hi, {}, {}, doc};
+}
+}  // namespace
+
+NodeDescriptor SimSsdNode::describe() {
+  return NodeDescriptor("sim_ssd", NodeKind::kDetector,
+                        "Simulated SSD300 person detector: ground-truth box, ROI-relative edge noise, "
+                        "size-dependent detection chance, truncation by the ROI, false positives.")
+      .input<SimulatedView>("view", "what the camera sees (true person box)")
+      .optional_input<RegionOfInterest>("roi", "where to look; the whole image when absent")
+      .output<Detections>("detections", "boxes in full-image pixels, with the ROI used")
+      .param(number("rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance / ROI height^2 (paper Table I)"))
+      .param(number("rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance / ROI height^2"))
+      .param(number("rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance / ROI width^2"))
+      .param(number("rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance / ROI width^2"))
+      .param(number("zero_chance_below", 0.10, 0.0, 1.0, "relative height with no detection (paper: 10 %)"))
+      .param(number("full_chance_above", 0.30, 0.0, 1.0, "relative height from which the chance is maximal (paper: 30 %)"))
+      .param(number("max_detection_chance", 0.95, 0.0, 1.0,
+                    "chance above full_chance_above (assumption: the paper gives no figure)"))
+      .param(number("min_visible_fraction", 0.3, 0.0, 1.0,
+                    "a person cut by the ROI to less than this fraction of its height is not detected"))
+      .param(number("false_positive_rate", 0.02, 0.0, 10.0, "mean false boxes per frame (assumption)"));
+}
+
+Status SimSsdNode::open(const Params& p, const NodeContext&) {
+  rel_var_[0] = p.get<double>("rel_var_top");
+  rel_var_[1] = p.get<double>("rel_var_bottom");
+  rel_var_[2] = p.get<double>("rel_var_left");
+  rel_var_[3] = p.get<double>("rel_var_right");
+  zero_at_ = p.get<double>("zero_chance_below");
+  full_at_ = p.get<double>("full_chance_above");
+  if (!(full_at_ > zero_at_))
+    return InvalidArgument("full_chance_above (" + std::to_string(full_at_) + ") must exceed zero_chance_below (" +
+                           std::to_string(zero_at_) + ")");
+  max_chance_ = p.get<double>("max_detection_chance");
+  min_visible_fraction_ = p.get<double>("min_visible_fraction");
+  fp_rate_ = p.get<double>("false_positive_rate");
+  return OkStatus();
+}
+
+double SimSsdNode::detection_chance(double h) const {
+  if (h <= zero_at_) return 0.0;
+  if (h >= full_at_) return max_chance_;
+  return max_chance_ * (h - zero_at_) / (full_at_ - zero_at_);
+}
+
+Status SimSsdNode::process(ProcessContext& ctx) {
+  const SimulatedView* view = ctx.get<SimulatedView>("view");
+  if (!view) return ctx.did_not_run("no view");
+  Detections out;
+  out.image_width = view->image_width;
+  out.image_height = view->image_height;
+  RegionOfInterest roi{0, 0, double(view->image_width), double(view->image_height), RegionOfInterest::Origin::kFullFrame};
+  if (const auto* r = ctx.get<RegionOfInterest>("roi"); r && !r->empty()) roi = *r;
+  const double L = std::max(0.0, roi.x), T = std::max(0.0, roi.y);
+  const double R = std::min<double>(view->image_width, roi.x + roi.width);
+  const double B = std::min<double>(view->image_height, roi.y + roi.height);
+  if (!(R > L && B > T)) return InvalidArgument("ROI does not overlap the image");
+  out.roi = RegionOfInterest{L, T, R - L, B - T, roi.origin};
+  const double roi_w = R - L, roi_h = B - T;
+
+  auto& rng = ctx.rng();
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  // Draw every random number of a frame whether or not it is used, so that changing one
+  // decision (an ROI, a chance) does not shift the noise of later frames.
+  const double u_detect = uni(rng);
+  double noise[4];
+  for (double& n : noise) n = gauss(rng);
+  const double u_score = uni(rng);
+
+  if (view->person_in_front) {
+    const auto& gt = view->person_box;
+    const double vt = std::max(gt.top, T), vb = std::min(gt.bottom, B);
+    const double vl = std::max(gt.left, L), vr = std::min(gt.right, R);
+    if (vb > vt && vr > vl && (vb - vt) >= min_visible_fraction_ * gt.height()) {
+      if (u_detect < detection_chance((vb - vt) / roi_h)) {
+        Box b;
+        b.top = std::clamp(vt + noise[0] * std::sqrt(rel_var_[0]) * roi_h, T, B);
+        b.bottom = std::clamp(vb + noise[1] * std::sqrt(rel_var_[1]) * roi_h, T, B);
+        b.left = std::clamp(vl + noise[2] * std::sqrt(rel_var_[2]) * roi_w, L, R);
+        b.right = std::clamp(vr + noise[3] * std::sqrt(rel_var_[3]) * roi_w, L, R);
+        b.score = static_cast<float>(0.5 + 0.5 * u_score);
+        b.class_id = 15;  // VOC person
+        if (b.bottom - b.top > 1.0 && b.right - b.left > 1.0) out.boxes.push_back(b);
+      }
+    }
+  }
+  std::poisson_distribution<int> n_false(fp_rate_);
+  const int fps = n_false(rng);
+  for (int i = 0; i < fps; ++i) {
+    const double h = roi_h * (0.1 + 0.5 * uni(rng));
+    const double w = std::min(roi_w, 0.4 * h);
+    const double x = L + (roi_w - w) * uni(rng), y = T + (roi_h - h) * uni(rng);
+    Box b;
+    b.left = x, b.right = x + w, b.top = y, b.bottom = y + h;
+    b.score = static_cast<float>(0.3 + 0.3 * uni(rng));
+    b.class_id = 15;
+    out.boxes.push_back(b);
+  }
+  ctx.emit("detections", std::move(out));
+  return OkStatus();
+}
+
+}  // namespace mcdt::sim

@@ -1,0 +1,197 @@
+#include "sim_world_node.hpp"
+
+#include <cmath>
+
+#include <mcdt/geometry/pinhole.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/sim.hpp>
+
+namespace mcdt::sim {
+
+namespace {
+
+ParamSpec number(const char* name, double def, double lo, double hi, const char* doc) {
+  return ParamSpec{name, ParamType::kDouble, def, lo, hi, {}, {}, doc};
+}
+ParamSpec triple(const char* name, std::vector<double> def, double lo, double hi, const char* doc) {
+  return ParamSpec{name, ParamType::kDoubleList, def, lo, hi, {}, std::size_t{3}, doc};
+}
+Eigen::Vector3d vec3(const Params& p, const char* name) {
+  const auto& v = p.get<std::vector<double>>(name);
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+NodeDescriptor SimWorldNode::describe() {
+  return NodeDescriptor("sim_world", NodeKind::kSource,
+                        "Simulated person and drones: per robot a reported self-pose and the camera's "
+                        "view of the person (true box); ground truth for evaluation.")
+      .optional_input<ControlCommand>("commands", "velocity and yaw-rate commands, by stamp.robot_id")
+      .output<SimulatedView>("view", "per robot and tick: the person's true box in that camera")
+      .output<PoseWithCovariance>("pose", "per robot and tick: reported self-pose with its covariance")
+      .output<CameraInfo>("camera", "per robot, once: intrinsics and mount")
+      .output<GroundTruth>("truth", "per tick: the person and every robot's true pose and bias")
+      .param({"scenario", ParamType::kString, std::string("stationary"), {}, {},
+              {"stationary", "square", "random_walk"}, {}, "how the person moves"})
+      .param(number("person_speed", 1.0, 0.0, 5.0, "walking speed, m/s (square, random_walk)"))
+      .param(number("square_side", 3.0, 0.1, 100.0, "side of the north-aligned square, m"))
+      .param(number("turn_interval", 4.0, 0.1, 600.0, "random walk: mean time between turns, s"))
+      .param(number("person_height_mean", 1.69, 0.5, 2.5, "mean of the height prior the person is drawn from, m"))
+      .param(number("person_height_std", 0.10, 0.0, 0.5, "stddev of that prior, m"))
+      .param(number("person_width", 0.45, 0.1, 1.5, "shoulder width used for the box width, m"))
+      .param({"robot_ids", ParamType::kDoubleList, std::vector<double>{1, 2}, 1.0, 1e6, {}, {},
+              "ids of the simulated robots (match the fleet's robot ids)"})
+      .param(number("formation_distance", 8.0, 1.0, 200.0, "initial horizontal distance to the person, m"))
+      .param(number("formation_altitude", 8.0, 1.0, 200.0, "initial altitude, m"))
+      .param(number("start_bearing_deg", 180.0, -360.0, 360.0, "bearing of the first robot from the person, deg (0 = east)"))
+      .param(number("start_spacing_deg", 90.0, 0.0, 360.0, "bearing between consecutive robots, deg"))
+      .param(number("image_width", 2040, 16, 20000, "camera width, px"))
+      .param(number("image_height", 1086, 16, 20000, "camera height, px"))
+      .param(number("fx", 1470.33, 1.0, 1e5, "focal length x, px"))
+      .param(number("fy", 1470.33, 1.0, 1e5, "focal length y, px"))
+      .param(number("cx", 1020.5, 0.0, 20000, "principal point x, px"))
+      .param(number("cy", 543.5, 0.0, 20000, "principal point y, px"))
+      .param({"distortion", ParamType::kDoubleList, std::vector<double>{0, 0, 0, 0, 0}, -10.0, 10.0, {},
+              std::size_t{5}, "OpenCV k1, k2, p1, p2, k3"})
+      .param(number("mount_pitch_deg", 45.0, 0.0, 90.0, "camera pitched down from the body's forward axis, deg"))
+      .param(triple("mount_offset", {0.18, 0.0, -0.07}, -5.0, 5.0, "camera centre in the body (FLU), m"))
+      .param(number("velocity_time_constant", 0.5, 0.01, 10.0, "flight: velocity loop lag, s"))
+      .param(number("max_speed", 3.0, 0.1, 30.0, "flight: speed limit per axis, m/s"))
+      .param(number("max_yaw_rate", 1.0, 0.01, 10.0, "flight: yaw-rate limit, rad/s"))
+      .param(triple("bias_initial_variance", {0.5, 0.5, 1.0}, 0.0, 100.0, "initial self-position bias variance, m^2"))
+      .param(triple("bias_walk_variance", {0.002, 0.002, 0.002}, 0.0, 10.0, "bias random walk, m^2/s"))
+      .param(triple("position_variance", {0.06, 0.06, 0.01}, 0.0, 100.0, "self-position noise, reported and drawn, m^2"))
+      .param(triple("attitude_variance", {1e-4, 1e-4, 1e-4}, 0.0, 1.0, "attitude noise, reported and drawn, rad^2"));
+}
+
+Status SimWorldNode::open(const Params& p, const NodeContext& context) {
+  PersonMotionParams motion;
+  motion.scenario = p.get<std::string>("scenario");
+  motion.speed = p.get<double>("person_speed");
+  motion.square_side = p.get<double>("square_side");
+  motion.turn_interval = p.get<double>("turn_interval");
+  // Independent streams: the person's path, the biases and the pose noise do not shift
+  // when another part of the run draws more or fewer numbers (paired ablations).
+  std::seed_seq seq_person{context.seed, std::uint64_t{1}}, seq_bias{context.seed, std::uint64_t{2}},
+      seq_noise{context.seed, std::uint64_t{3}};
+  std::mt19937_64 person_rng(seq_person);
+  bias_rng_.seed(seq_bias);
+  noise_rng_.seed(seq_noise);
+  auto person = PersonMotion::create(motion, person_rng());
+  if (!person) return person.status();
+  person_ = std::make_unique<PersonMotion>(std::move(*person));
+
+  std::normal_distribution<double> height(p.get<double>("person_height_mean"), p.get<double>("person_height_std"));
+  person_height_ = std::max(0.5, height(person_rng));
+  person_width_ = p.get<double>("person_width");
+
+  intrinsics_.width = static_cast<int>(p.get<double>("image_width"));
+  intrinsics_.height = static_cast<int>(p.get<double>("image_height"));
+  intrinsics_.fx = p.get<double>("fx");
+  intrinsics_.fy = p.get<double>("fy");
+  intrinsics_.cx = p.get<double>("cx");
+  intrinsics_.cy = p.get<double>("cy");
+  const auto& d = p.get<std::vector<double>>("distortion");
+  intrinsics_.k1 = d[0], intrinsics_.k2 = d[1], intrinsics_.p1 = d[2], intrinsics_.p2 = d[3], intrinsics_.k3 = d[4];
+  MCDT_RETURN_IF_ERROR(intrinsics_.validate().with_context("camera"));
+  mount_ = geometry::CameraMount::pitched_down(p.get<double>("mount_pitch_deg") * M_PI / 180.0, vec3(p, "mount_offset"));
+
+  FlightParams flight{p.get<double>("velocity_time_constant"), p.get<double>("max_speed"), p.get<double>("max_yaw_rate")};
+  SelfPoseErrorParams error{vec3(p, "bias_initial_variance"), vec3(p, "bias_walk_variance"),
+                            vec3(p, "position_variance"), vec3(p, "attitude_variance")};
+  const auto& ids = p.get<std::vector<double>>("robot_ids");
+  if (ids.empty()) return InvalidArgument("robot_ids is empty: simulate at least one robot");
+  const double dist = p.get<double>("formation_distance"), alt = p.get<double>("formation_altitude");
+  const double bearing0 = p.get<double>("start_bearing_deg") * M_PI / 180.0;
+  const double spacing = p.get<double>("start_spacing_deg") * M_PI / 180.0;
+  robots_.clear();
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] != std::floor(ids[i])) return InvalidArgument("robot_ids must be integers");
+    for (std::size_t j = 0; j < i; ++j)
+      if (ids[j] == ids[i]) return InvalidArgument("robot_ids has " + std::to_string(int(ids[i])) + " twice");
+    const double b = bearing0 + spacing * static_cast<double>(i);
+    geometry::Pose start;
+    start.position = Eigen::Vector3d(motion.start.x() + dist * std::cos(b), motion.start.y() + dist * std::sin(b), alt);
+    start.rpy = Eigen::Vector3d(0, 0, std::remainder(b + M_PI, 2 * M_PI));  // facing the person
+    robots_.emplace_back(static_cast<std::uint32_t>(ids[i]), start, flight, error, bias_rng_);
+  }
+  return OkStatus();
+}
+
+Status SimWorldNode::process(ProcessContext& ctx) {
+  if (!ctx.is_tick()) {
+    const ControlCommand* cmd = ctx.get<ControlCommand>("commands");
+    if (!cmd) return ctx.did_not_run("no command");
+    for (auto& r : robots_)
+      if (r.id() == ctx.stamp().robot_id) r.command(*cmd);
+    return OkStatus();
+  }
+  const double dt = started_ ? seconds(ctx.now() - last_tick_) : 0.0;
+  if (dt < 0) return InvalidArgument("clock went backwards");
+  last_tick_ = ctx.now();
+  person_->step(dt);
+  for (auto& r : robots_) r.step(dt, bias_rng_);
+  if (!started_) {
+    for (const auto& r : robots_)
+      ctx.emit("camera", CameraInfo{"cam" + std::to_string(r.id()), intrinsics_, mount_},
+               Stamp{ctx.now(), 0, r.id()});
+    started_ = true;
+  }
+  publish(ctx);
+  return OkStatus();
+}
+
+void SimWorldNode::publish(ProcessContext& ctx) {
+  const Eigen::Vector3d centroid(person_->position().x(), person_->position().y(), person_height_ / 2);
+  GroundTruth truth;
+  truth.person_position = centroid;
+  truth.person_velocity = Eigen::Vector3d(person_->velocity().x(), person_->velocity().y(), 0);
+  truth.person_height = person_height_;
+  const std::uint64_t seq = ctx.stamp().sequence;
+  for (const auto& r : robots_) {
+    const Stamp stamp{ctx.now(), seq, r.id()};
+    ctx.emit("pose", r.reported_pose(noise_rng_), stamp);
+
+    SimulatedView view;
+    view.image_width = intrinsics_.width;
+    view.image_height = intrinsics_.height;
+    view.person_position = centroid;
+    view.true_pose = r.true_pose();
+    // The box spans the projections of head and feet, and of the shoulders seen
+    // side-on from this camera (perpendicular to the horizontal viewing direction).
+    const Eigen::Vector3d cam = geometry::camera_in_world(r.true_pose(), mount_).t;
+    Eigen::Vector3d side(-(centroid.y() - cam.y()), centroid.x() - cam.x(), 0);
+    side = side.norm() > 1e-9 ? side.normalized() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d pts[4] = {centroid + Eigen::Vector3d(0, 0, person_height_ / 2),
+                                    centroid - Eigen::Vector3d(0, 0, person_height_ / 2),
+                                    centroid + side * person_width_ / 2, centroid - side * person_width_ / 2};
+    bool in_front = true;
+    double u[4] = {0, 0, 0, 0}, v[4] = {0, 0, 0, 0};
+    for (int i = 0; i < 4; ++i) {
+      auto proj = geometry::project_world_point(intrinsics_, r.true_pose(), mount_, pts[i]);
+      if (!proj) {
+        in_front = false;
+        break;
+      }
+      u[i] = proj->pixel.x();
+      v[i] = proj->pixel.y();
+    }
+    view.person_in_front = in_front;
+    if (in_front) {
+      view.person_box.top = v[0];
+      view.person_box.bottom = v[1];
+      const double cu = 0.5 * (u[0] + u[1]);
+      const double half_w = 0.5 * std::abs(u[2] - u[3]);
+      view.person_box.left = cu - half_w;
+      view.person_box.right = cu + half_w;
+    }
+    ctx.emit("view", std::move(view), stamp);
+    truth.robots.push_back({r.id(), r.true_pose(), r.bias()});
+  }
+  ctx.emit("truth", std::move(truth), Stamp{ctx.now(), seq, 0});
+}
+
+}  // namespace mcdt::sim

@@ -1,0 +1,51 @@
+#pragma once
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <mcdt/descriptor.hpp>
+#include <mcdt/geometry/camera_intrinsics.hpp>
+#include <mcdt/geometry/frames.hpp>
+#include <mcdt/node.hpp>
+
+#include "person_motion.hpp"
+#include "robot_model.hpp"
+
+namespace mcdt::sim {
+
+/// The simulated world: one person and N drones with cameras and imperfect self-poses.
+///
+/// On every clock tick (set tick_hz to the camera rate, 40 Hz in the paper) it advances
+/// the person and the drones and publishes, for every robot r (stamp.robot_id = r), its
+/// reported self-pose and what its camera sees (the person's true box, no pixels); once,
+/// each robot's CameraInfo; and the ground truth. Commands from the robots' controllers
+/// (fan-in, by stamp.robot_id) steer the drones.
+///
+///   - name: sim
+///     plugin: sim_world
+///     tick_hz: 40
+///     params: {scenario: square, robot_ids: [1, 2]}
+///     inputs:
+///       commands: {from: "*/controller.command", policy: queue, size: 64}
+class SimWorldNode : public Node {
+ public:
+  static NodeDescriptor describe();
+  Status open(const Params& params, const NodeContext& context) override;
+  Status process(ProcessContext& ctx) override;
+
+ private:
+  void publish(ProcessContext& ctx);
+
+  std::unique_ptr<PersonMotion> person_;
+  double person_height_ = 1.69;
+  double person_width_ = 0.45;
+  std::vector<SimulatedRobot> robots_;
+  geometry::CameraIntrinsics intrinsics_;
+  geometry::CameraMount mount_;
+  std::mt19937_64 bias_rng_, noise_rng_;
+  TimeNs last_tick_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace mcdt::sim

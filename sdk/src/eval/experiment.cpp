@@ -1,0 +1,262 @@
+#include "mcdt/eval/experiment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <yaml-cpp/yaml.h>
+
+#include "mcdt/config.hpp"
+#include "mcdt/engine.hpp"
+#include "mcdt/eval/metrics.hpp"
+#include "mcdt/messages/detections.hpp"
+#include "mcdt/messages/sim.hpp"
+#include "mcdt/messages/track.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mcdt::eval {
+
+namespace {
+
+std::string where(const std::string& file, const YAML::Node& n) {
+  return file + ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+}
+
+std::string absolute_from(const std::string& base_file, const std::string& rel) {
+  fs::path p(rel);
+  if (p.is_relative()) p = fs::path(base_file).parent_path() / p;
+  return fs::weakly_canonical(p).string();
+}
+
+/// Truth positions in time order; nearest sample lookup.
+class TruthHistory {
+ public:
+  void add(TimeNs t, const Eigen::Vector3d& p) { samples_.emplace_back(t, p); }
+  std::optional<Eigen::Vector3d> at(TimeNs t) const {
+    if (samples_.empty()) return std::nullopt;
+    auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
+                               [](const auto& s, TimeNs v) { return s.first < v; });
+    if (it == samples_.end()) return samples_.back().second;
+    if (it != samples_.begin() && (t - std::prev(it)->first) < (it->first - t)) --it;
+    return it->second;
+  }
+
+ private:
+  std::vector<std::pair<TimeNs, Eigen::Vector3d>> samples_;
+};
+
+struct Collected {
+  std::vector<Eigen::Vector3d> estimates, truth;
+  std::vector<Eigen::Matrix3d> covariances;
+  std::vector<double> times;
+  std::vector<int> robot_index;
+};
+
+// chi-square(3) two-sided 95 % band for one sample.
+constexpr double kChi3Low = 0.2158, kChi3High = 9.3484;
+
+}  // namespace
+
+Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                           ": " + e.msg);
+  }
+  EvaluationSpec spec;
+  spec.file = fs::weakly_canonical(path).string();
+  try {
+    if (!root["evaluation"]) return InvalidArgument(path + ": missing 'evaluation: <name>' at the top");
+    spec.name = root["evaluation"].as<std::string>();
+    if (root["duration_s"]) spec.duration_s = root["duration_s"].as<double>();
+    if (root["seeds"]) spec.seeds = root["seeds"].as<int>();
+    if (root["first_seed"]) spec.first_seed = root["first_seed"].as<std::uint64_t>();
+    if (root["track_port"]) spec.track_port = root["track_port"].as<std::string>();
+    if (root["detections_port"]) spec.detections_port = root["detections_port"].as<std::string>();
+    if (root["truth_port"]) spec.truth_port = root["truth_port"].as<std::string>();
+    if (!(spec.duration_s > 0 && std::isfinite(spec.duration_s)))
+      return InvalidArgument(where(path, root["duration_s"]) + ": duration_s must be a positive number of seconds");
+    if (spec.seeds < 1) return InvalidArgument(where(path, root["seeds"]) + ": seeds must be >= 1");
+    for (const auto& s : root["scenarios"]) {
+      ScenarioSpec sc;
+      sc.name = s["name"].as<std::string>();
+      if (!s["fleet"]) return InvalidArgument(where(path, s) + ": scenario '" + sc.name + "' needs 'fleet'");
+      sc.fleet = absolute_from(path, s["fleet"].as<std::string>());
+      const std::string ref = s["reference"] ? s["reference"].as<std::string>() : "mean_point";
+      if (ref == "mean_point") sc.reference = Reference::kMeanPoint;
+      else if (ref == "square") sc.reference = Reference::kSquare;
+      else return InvalidArgument(where(path, s["reference"]) + ": reference must be mean_point or square, got '" + ref + "'");
+      if (s["square_side"]) sc.square_side = s["square_side"].as<double>();
+      spec.scenarios.push_back(sc);
+    }
+    for (const auto& d : root["datasets"]) {
+      DatasetSpec ds;
+      ds.name = d["name"].as<std::string>();
+      if (d["overlay"]) ds.overlay = absolute_from(path, d["overlay"].as<std::string>());
+      for (const auto& r : d["evaluate"]) ds.evaluate.push_back(r.as<std::string>());
+      if (ds.evaluate.empty())
+        return InvalidArgument(where(path, d) + ": dataset '" + ds.name + "' needs 'evaluate: [robot, ...]'");
+      spec.datasets.push_back(ds);
+    }
+    for (const auto& sc : root["paper"]) {
+      for (const auto& row : sc.second) {
+        PaperFigures f;
+        f.mse_2d = row.second["mse_2d"].as<double>();
+        f.mse_3d = row.second["mse_3d"].as<double>();
+        for (const auto& n : row.second["nnd"]) {
+          if (n.IsNull() || n.as<std::string>() == "-") f.nnd.push_back(std::nullopt);
+          else f.nnd.push_back(n.as<double>());
+        }
+        spec.paper[sc.first.as<std::string>()][row.first.as<std::string>()] = f;
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                           ": " + e.msg);
+  }
+  if (spec.scenarios.empty() || spec.datasets.empty())
+    return InvalidArgument(path + ": needs at least one scenario and one dataset");
+  return spec;
+}
+
+RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset,
+                   std::uint64_t seed, const std::vector<std::string>& plugin_dirs) {
+  RunOutcome out;
+  out.scenario = scenario.name;
+  out.dataset = dataset.name;
+  out.seed = seed;
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  auto registry = std::make_shared<PluginRegistry>();
+  if (auto st = registry->load_default_paths(); !st.ok()) {
+    out.status = st;
+    return out;
+  }
+  for (const auto& d : plugin_dirs) (void)registry->load_directory(d);
+  Diagnostics diags;
+  auto spec = load_config_file(scenario.fleet, *registry, diags);
+  if (!spec) {
+    out.status = InvalidArgument(diags.str());
+    return out;
+  }
+  if (!dataset.overlay.empty()) {
+    if (auto st = apply_overlay_file(*spec, dataset.overlay, *registry, diags); !st.ok()) {
+      out.status = InvalidArgument(diags.str().empty() ? st.message() : diags.str());
+      return out;
+    }
+  }
+  EngineOptions options;
+  options.seed = seed;
+  options.duration = from_seconds(eval.duration_s);
+  options.mode = SchedulerMode::kDeterministic;
+  auto engine = Engine::from_spec(std::move(*spec), registry, options);
+  if (!engine) {
+    out.status = engine.status();
+    return out;
+  }
+  Engine& e = **engine;
+
+  TruthHistory truth;
+  Collected c;
+  out.robots.resize(dataset.evaluate.size());
+  auto check = [&](Status st) {
+    if (!st.ok() && out.status.ok()) out.status = st;
+  };
+  check(e.subscribe(eval.truth_port, [&](const Packet& p) {
+    if (const auto* g = p.get<GroundTruth>()) truth.add(p.stamp().capture_time, g->person_position);
+  }));
+  for (std::size_t i = 0; i < dataset.evaluate.size(); ++i) {
+    const std::string& robot = dataset.evaluate[i];
+    out.robots[i].robot = robot;
+    check(e.subscribe(robot + "/" + eval.track_port, [&c, i](const Packet& p) {
+      const auto* t = p.get<Track>();
+      if (!t || !t->initialized) return;
+      c.estimates.push_back(t->state.head<3>());
+      c.covariances.push_back(t->covariance.topLeftCorner<3, 3>());
+      c.times.push_back(seconds(t->time));
+      c.robot_index.push_back(static_cast<int>(i));
+    }));
+    check(e.subscribe(robot + "/" + eval.detections_port, [&out, i](const Packet& p) {
+      const auto* d = p.get<Detections>();
+      if (!d) return;
+      ++out.robots[i].attempts;
+      if (!d->boxes.empty()) ++out.robots[i].positives;
+    }));
+  }
+  if (!out.status.ok()) return out;
+  RunSummary summary = e.run();
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (!summary.status.ok()) {
+    out.status = summary.status;
+    return out;
+  }
+  for (double t : c.times) {
+    auto g = truth.at(from_seconds(t));
+    c.truth.push_back(g ? *g : Eigen::Vector3d::Constant(std::nan("")));
+  }
+  out.samples = c.estimates.size();
+  if (c.estimates.empty()) {
+    out.status = Unavailable("no initialized track estimate was produced by " + dataset.evaluate.front());
+    return out;
+  }
+  ReferenceErrors ref = scenario.reference == Reference::kSquare ? fit_square(c.estimates, scenario.square_side).errors
+                                                                  : mean_point_errors(c.estimates);
+  ReferenceErrors tru = truth_errors(c.estimates, c.truth);
+  out.mse_2d = mean_square(ref.errors_2d);
+  out.mse_3d = mean_square(ref.errors_3d);
+  out.mse_2d_truth = mean_square(tru.errors_2d);
+  out.mse_3d_truth = mean_square(tru.errors_3d);
+  const auto nees = position_nees(c.estimates, c.covariances, c.truth);
+  out.nees = mean(nees);
+  out.nees_in_band = nees.empty() ? 0.0
+                                  : double(std::count_if(nees.begin(), nees.end(), [](double v) {
+                                      return v >= kChi3Low && v <= kChi3High;
+                                    })) / double(nees.size());
+  for (std::size_t k = 0; k < c.estimates.size(); ++k) {
+    if (c.robot_index[k] != 0) continue;
+    out.time.push_back(c.times[k]);
+    out.error_3d_reference.push_back(ref.errors_3d[k]);
+    out.error_3d_truth.push_back(tru.errors_3d[k]);
+  }
+  return out;
+}
+
+std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std::function<void(int, int)>& progress,
+                                const std::vector<std::string>& plugin_dirs) {
+  struct Job {
+    const ScenarioSpec* scenario;
+    const DatasetSpec* dataset;
+    std::uint64_t seed;
+  };
+  std::vector<Job> todo;
+  for (const auto& sc : eval.scenarios)
+    for (const auto& ds : eval.datasets)
+      for (int s = 0; s < eval.seeds; ++s) todo.push_back({&sc, &ds, eval.first_seed + std::uint64_t(s)});
+  std::vector<RunOutcome> results(todo.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
+      results[i] = run_one(eval, *todo[i].scenario, *todo[i].dataset, todo[i].seed, plugin_dirs);
+      const int d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(d, static_cast<int>(todo.size()));
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  return results;
+}
+
+}  // namespace mcdt::eval
