@@ -1,0 +1,27 @@
+#pragma once
+// no_bias: the No-SPBC ablation. Same ports as spbc; publishes a zero offset with zero
+// covariance for every own measurement message, so box_to_world projects with the
+// reported pose unchanged.
+//
+//   in  measurements (trigger) mcdt.WorldMeasurements/1   paces the output
+//   in  track        (latest)  mcdt.Track/1               unused
+//   out bias                   mcdt.Bias/1                offset 0, covariance 0
+//
+//   - name: bias
+//     plugin: no_bias
+//     inputs:
+//       measurements: {from: project.measurements, accept: own}
+//       track: tracker.track
+
+#include <mcdt/descriptor.hpp>
+#include <mcdt/node.hpp>
+
+namespace mcdt::nodes {
+
+class NoBiasNode : public Node {
+ public:
+  static NodeDescriptor describe();
+  Status process(ProcessContext& ctx) override;
+};
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,163 @@
+#include "spbc_node.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <mcdt/estimation/covariance.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
+
+namespace mcdt::nodes {
+
+namespace {
+
+ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
+}
+ParamSpec list3(std::string name, std::vector<double> def, double lo, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), lo, 1e6, {}, 3, std::move(doc)};
+}
+Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+}  // namespace
+
+NodeDescriptor SpbcNode::describe() {
+  return NodeDescriptor("spbc", NodeKind::kBias,
+                        "Self-pose (position) bias correction: a Kalman filter on this robot's position offset, "
+                        "observed as own measurement minus fused track.")
+      .input<WorldMeasurements>("measurements", "this robot's own measurements (trigger; wire accept: own)")
+      .input<Track>("track", "the fused track (latest)")
+      .output<BiasEstimate>("bias", "position offset o and covariance; corrected = reported - o")
+      .param(dbl("decay_time_s", 30.0, 0.1, 1e9, "the offset decays to 10 % in this time without updates, s"))
+      .param(list3("process_noise", {0.02, 0.02, 0.02}, 0.0, "offset variance added per second (x, y, z), m^2/s"))
+      .param(list3("initial_variance", {1.0, 1.0, 3.0}, 1e-9, "initial offset variances (x, y, z), m^2"))
+      .param(dbl("gate_probability", 0.99, 0.5, 0.999999,
+                 "chi-square(3) gate on the offset innovation; outside it the measurement is not used"))
+      .param(ParamSpec{"measurements_corrected", ParamType::kBool, true, {}, {}, {}, {},
+                       "box_to_world already removed this node's last published offset (its bias input is wired)"})
+      .param(dbl("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the model predicting the track to z's time, s"))
+      .param(list3("velocity_noise", {0.5, 0.5, 0.1}, 0.0, "velocity noise of that model, m^2/s^3"));
+}
+
+Status SpbcNode::open(const Params& p, const NodeContext& context) {
+  name_ = context.node_name;
+  robot_id_ = context.robot_id;
+  estimation::PoseBiasParams bp;
+  bp.decay_time = p.get<double>("decay_time_s");
+  bp.process_noise = vec3(p.get<std::vector<double>>("process_noise"));
+  bp.initial_variance = vec3(p.get<std::vector<double>>("initial_variance"));
+  auto f = estimation::PoseBiasFilter::create(bp);
+  if (!f) return f.status().with_context("spbc");
+  filter_ = *f;
+  estimation::DeceleratingModelParams mp;
+  mp.velocity_decay_time = p.get<double>("velocity_decay_time_s");
+  mp.velocity_noise = vec3(p.get<std::vector<double>>("velocity_noise"));
+  auto m = estimation::ExponentialDecelerationModel::create(mp);
+  if (!m) return m.status().with_context("spbc");
+  model_ = *m;
+  auto g = estimation::ChiSquareGate::make(3, p.get<double>("gate_probability"));
+  if (!g) return g.status().with_context("spbc");
+  gate_ = *g;
+  corrected_ = p.get<bool>("measurements_corrected");
+  started_ = false;
+  published_.setZero();
+  stats_ = {};
+  return OkStatus();
+}
+
+Status SpbcNode::process(ProcessContext& ctx) {
+  const WorldMeasurements* wm = ctx.get<WorldMeasurements>("measurements");
+  if (!wm) return ctx.did_not_run("spbc: no measurements packet on this run");
+  if (robot_id_ != 0 && wm->robot_id != robot_id_) {
+    ++stats_.foreign;
+    return ctx.did_not_run("spbc: measurements of robot " + std::to_string(wm->robot_id) +
+                           " refused: only this robot's own (" + std::to_string(robot_id_) +
+                           ") observe its bias; wire the input with accept: own");
+  }
+  ++stats_.messages;
+  const TimeNs capture = ctx.stamp().capture_time;
+  if (!started_) {
+    epoch_ = capture;
+    filter_.reset(0.0);
+    started_ = true;
+  }
+  const double t = seconds(capture - epoch_);
+  MCDT_RETURN_IF_ERROR(filter_.predict(t).with_context("spbc"));
+
+  const Track* track = ctx.get<Track>("track");
+  const Eigen::Vector3d applied = corrected_ ? published_ : Eigen::Vector3d::Zero();
+  if (wm->measurements.empty()) {
+    // nothing to learn from
+  } else if (!track || !track->initialized) {
+    ++stats_.no_track;
+    stats_.last_reason = "no initialized track: offset not updated";
+  } else if (!track->state.allFinite() ||
+             !estimation::check_covariance(track->covariance, "track covariance").ok()) {
+    ++stats_.invalid;
+    stats_.last_reason = "track has NaN/inf or a non-PSD covariance: not used";
+  } else {
+    // The track at the measurement's capture time.
+    estimation::PersonState s;
+    s.mean = track->state;
+    s.covariance = track->covariance;
+    s.time = 0;
+    const double dt = seconds(capture - track->time);
+    if (dt >= 0) {
+      MCDT_RETURN_IF_ERROR(model_.predict(s, dt).with_context("spbc"));
+    } else {
+      s.mean.head<3>() += dt * s.mean.tail<3>();  // slightly newer track: step back linearly
+    }
+    const Eigen::Vector3d p = s.mean.head<3>();
+    const Eigen::Matrix3d Ppp = s.covariance.topLeftCorner<3, 3>();
+    std::size_t best = wm->measurements.size();
+    double best_nis = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < wm->measurements.size(); ++i) {
+      const WorldMeasurement& w = wm->measurements[i];
+      auto d2 = filter_.nis(w.z, w.covariance, p, Ppp, applied);
+      if (!d2) {
+        ++stats_.invalid;
+        stats_.last_reason = "measurement " + std::to_string(i) + " not used: " + d2.status().message();
+        continue;
+      }
+      if (*d2 < best_nis) {
+        best_nis = *d2;
+        best = i;
+      }
+    }
+    if (best < wm->measurements.size()) {
+      if (!gate_.accepts(best_nis)) {
+        ++stats_.gated_out;
+        stats_.last_reason = "nearest own measurement outside the gate (NIS " + std::to_string(best_nis) + ")";
+      } else {
+        const WorldMeasurement& w = wm->measurements[best];
+        auto r = filter_.update(w.z, w.covariance, p, Ppp, applied, nullptr);
+        if (!r) {
+          ++stats_.invalid;
+          stats_.last_reason = r.status().message();
+        } else {
+          ++stats_.updates;
+        }
+      }
+    }
+  }
+  BiasEstimate out;
+  out.offset = filter_.offset();
+  out.covariance = filter_.covariance();
+  published_ = out.offset;
+  ctx.emit("bias", out);
+  return OkStatus();
+}
+
+void SpbcNode::close() {
+  const Eigen::Vector3d o = filter_.offset();
+  std::fprintf(stderr,
+               "%s: spbc: %llu messages, %llu updates, %llu gated out, %llu without track, %llu invalid, "
+               "%llu foreign; offset (%.3f, %.3f, %.3f) m\n",
+               name_.c_str(), (unsigned long long)stats_.messages, (unsigned long long)stats_.updates,
+               (unsigned long long)stats_.gated_out, (unsigned long long)stats_.no_track,
+               (unsigned long long)stats_.invalid, (unsigned long long)stats_.foreign, o.x(), o.y(), o.z());
+}
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,198 @@
+#include "box_to_world_node.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <mcdt/estimation/covariance.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/world_measurement.hpp>
+
+namespace mcdt::nodes {
+
+namespace {
+
+ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
+}
+
+}  // namespace
+
+NodeDescriptor BoxToWorldNode::describe() {
+  return NodeDescriptor("box_to_world", NodeKind::kProjection,
+                        "Person boxes -> world measurements z with covariance Q (one per box), "
+                        "from the self-pose, the camera and an upright-person height prior; "
+                        "optional self-position bias correction.")
+      .input<Detections>("detections", "boxes of one frame, full-image pixels (trigger)")
+      .input<PoseWithCovariance>("pose", "the robot's self-pose with 6x6 covariance (latest)")
+      .input<CameraInfo>("camera", "intrinsics and camera mount (latest)")
+      .optional_input<BiasEstimate>(
+          "bias", "self-position offset to remove before projecting (latest; feedback edge from spbc)")
+      .output<WorldMeasurements>("measurements", "one world measurement per accepted box, stamp of the detections")
+      .param(dbl("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean mu_H, m"))
+      .param(dbl("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev sigma_H, m"))
+      .param(dbl("edge_rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance relative to the ROI height^2 (paper Table I)"))
+      .param(dbl("edge_rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance relative to the ROI height^2"))
+      .param(dbl("edge_rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance relative to the ROI width^2"))
+      .param(dbl("edge_rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance relative to the ROI width^2"))
+      .param(dbl("truncation_tolerance_px", 1.0, 0.0, 100.0,
+                 "an edge this close to the ROI border is truncated: variance (ROI side)^2/4, px"))
+      .param(ParamSpec{"propagation", ParamType::kString, std::string("unscented"), {}, {},
+                       {"unscented", "first_order"}, {}, "covariance propagation through the solve"})
+      .param(ParamSpec{"mean", ParamType::kString, std::string("propagated"), {}, {},
+                       {"propagated", "point", "debiased"}, {},
+                       "reported z: propagated (E[P]), point (solve at nominal inputs) or debiased"})
+      .param(dbl("min_score", 0.0, 0.0, 1.0, "boxes with a lower detector score are skipped"))
+      .param(ParamSpec{"class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
+                       "only boxes of this class id are used (-1: any)"});
+}
+
+Status BoxToWorldNode::open(const Params& p, const NodeContext& context) {
+  name_ = context.node_name;
+  robot_id_ = context.robot_id;
+  height_.mean = p.get<double>("person_height_mean");
+  height_.stddev = p.get<double>("person_height_stddev");
+  noise_.rel_var_top = p.get<double>("edge_rel_var_top");
+  noise_.rel_var_bottom = p.get<double>("edge_rel_var_bottom");
+  noise_.rel_var_left = p.get<double>("edge_rel_var_left");
+  noise_.rel_var_right = p.get<double>("edge_rel_var_right");
+  noise_.truncation_tolerance_px = p.get<double>("truncation_tolerance_px");
+  options_.propagation = p.get<std::string>("propagation") == "first_order"
+                             ? geometry::Propagation::kFirstOrder
+                             : geometry::Propagation::kUnscented;
+  const std::string& mean = p.get<std::string>("mean");
+  options_.mean = mean == "point"      ? geometry::MeasurementMean::kPoint
+                  : mean == "debiased" ? geometry::MeasurementMean::kDebiased
+                                       : geometry::MeasurementMean::kPropagated;
+  min_score_ = p.get<double>("min_score");
+  class_id_ = static_cast<int>(p.get<std::int64_t>("class_id"));
+  stats_ = {};
+  return OkStatus();
+}
+
+Status BoxToWorldNode::reject_frame(ProcessContext& ctx, const std::string& category,
+                                    const std::string& why) {
+  ++stats_.frames_rejected;
+  ++stats_.reasons[category];
+  stats_.last_reason = why;
+  return ctx.did_not_run("box_to_world: frame rejected: " + why);
+}
+
+void BoxToWorldNode::reject_box(const std::string& category, const std::string& why) {
+  ++stats_.boxes_rejected;
+  ++stats_.reasons[category];
+  stats_.last_reason = why;
+}
+
+Status BoxToWorldNode::process(ProcessContext& ctx) {
+  const Detections* det = ctx.get<Detections>("detections");
+  if (!det) return ctx.did_not_run("box_to_world: no detections packet on this run");
+  ++stats_.frames;
+  stats_.boxes += det->boxes.size();
+
+  // ---- whole-frame inputs ------------------------------------------------------------
+  const PoseWithCovariance* pose_in = ctx.get<PoseWithCovariance>("pose");
+  if (!pose_in) {
+    return reject_frame(ctx, "no_pose", "no self-pose received yet on input 'pose' (is localization connected?)");
+  }
+  auto camera = ctx.input("camera").share<CameraInfo>();
+  if (!camera) {
+    return reject_frame(ctx, "no_camera",
+                        "no camera info received yet on input 'camera' (connect the camera's info output)");
+  }
+  if (camera != valid_camera_) {
+    Status st = camera->intrinsics.validate();
+    if (st.ok()) st = camera->mount.validate();
+    if (!st.ok()) return reject_frame(ctx, "bad_camera", "invalid camera info: " + st.message());
+    valid_camera_ = camera;
+  }
+  const geometry::CameraIntrinsics& K = camera->intrinsics;
+  if (Status st = geometry::validate_pose(*pose_in); !st.ok()) {
+    return reject_frame(ctx, "bad_pose", "invalid self-pose: " + st.message());
+  }
+  PoseWithCovariance pose = *pose_in;
+  if (const BiasEstimate* bias = ctx.get<BiasEstimate>("bias")) {
+    if (!bias->offset.allFinite()) {
+      return reject_frame(ctx, "bad_bias", "bias offset has a NaN/inf entry");
+    }
+    if (Status st = estimation::check_covariance(bias->covariance, "bias covariance"); !st.ok()) {
+      return reject_frame(ctx, "bad_bias", st.message());
+    }
+    pose.pose.position -= bias->offset;  // true = reported - offset
+    pose.covariance.topLeftCorner<3, 3>() += bias->covariance;
+  }
+  if ((det->image_width > 0 && det->image_width != K.width) ||
+      (det->image_height > 0 && det->image_height != K.height)) {
+    return reject_frame(ctx, "image_size_mismatch",
+                        "detections are for a " + std::to_string(det->image_width) + "x" +
+                            std::to_string(det->image_height) + " image but the camera is " +
+                            std::to_string(K.width) + "x" + std::to_string(K.height));
+  }
+  geometry::ImageRect roi{det->roi.x, det->roi.y, det->roi.width, det->roi.height};
+  if (det->roi.empty() || !std::isfinite(roi.x) || !std::isfinite(roi.y) || !std::isfinite(roi.width) ||
+      !std::isfinite(roi.height)) {
+    roi = geometry::ImageRect::whole_image(K.width, K.height);
+  }
+
+  // ---- boxes ---------------------------------------------------------------------------
+  WorldMeasurements out;
+  out.robot_id = robot_id_;
+  out.robot_pose = pose;
+  std::size_t candidates = 0;
+  for (const Box& b : det->boxes) {
+    if ((class_id_ >= 0 && b.class_id != class_id_) || !(b.score >= min_score_)) {
+      if (std::isnan(b.score)) {
+        ++candidates;
+        reject_box("nan_score", "box score is NaN");
+      } else {
+        ++stats_.below_threshold;
+      }
+      continue;
+    }
+    ++candidates;
+    const geometry::BoundingBox box{b.top, b.bottom, b.left, b.right};
+    if (Status st = geometry::validate_box(box, K.width, K.height); !st.ok()) {
+      const bool finite = std::isfinite(box.top) && std::isfinite(box.bottom) && std::isfinite(box.left) &&
+                          std::isfinite(box.right);
+      const char* cat = !finite                                                 ? "nan_box"
+                        : !(box.bottom > box.top) || !(box.right > box.left) ? "zero_size_box"
+                                                                                : "box_outside_image";
+      reject_box(cat, st.message());
+      continue;
+    }
+    const geometry::EdgeVariances var = geometry::edge_variances(box, roi, noise_);
+    stats_.truncated_edges += int(var.top_truncated) + int(var.bottom_truncated) + int(var.left_truncated) +
+                              int(var.right_truncated);
+    auto m = geometry::box_to_world(box, var, K, camera->mount, pose, height_, options_);
+    if (!m) {
+      reject_box("no_solution", m.status().message());
+      continue;
+    }
+    out.measurements.push_back(WorldMeasurement{m->z, m->Q, b.score});
+  }
+  if (candidates > 0 && out.measurements.empty()) {
+    ++stats_.frames_rejected;
+    return ctx.did_not_run("box_to_world: all " + std::to_string(candidates) +
+                           " boxes rejected; last: " + stats_.last_reason);
+  }
+  stats_.published += out.measurements.size();
+  Stamp s = ctx.stamp();
+  if (robot_id_ != 0) s.robot_id = robot_id_;
+  ctx.emit("measurements", std::move(out), s);
+  return OkStatus();
+}
+
+void BoxToWorldNode::close() {
+  std::string reasons;
+  for (const auto& [k, v] : stats_.reasons) reasons += " " + k + "=" + std::to_string(v);
+  std::fprintf(stderr,
+               "%s: box_to_world: %llu frames (%llu rejected), %llu boxes, %llu published, %llu bad boxes, "
+               "%llu below threshold, %llu truncated edges;%s\n",
+               name_.c_str(), (unsigned long long)stats_.frames, (unsigned long long)stats_.frames_rejected,
+               (unsigned long long)stats_.boxes, (unsigned long long)stats_.published,
+               (unsigned long long)stats_.boxes_rejected, (unsigned long long)stats_.below_threshold,
+               (unsigned long long)stats_.truncated_edges, reasons.empty() ? " no rejections" : reasons.c_str());
+}
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,138 @@
+#include "active_roi_node.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include <mcdt/estimation/covariance.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/track.hpp>
+
+namespace mcdt::nodes {
+
+namespace {
+
+ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
+}
+ParamSpec list3(std::string name, std::vector<double> def, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), 0.0, 1e6, {}, 3, std::move(doc)};
+}
+
+}  // namespace
+
+NodeDescriptor ActiveRoiNode::describe() {
+  return NodeDescriptor("active_roi", NodeKind::kRoiPolicy,
+                        "Next detection ROI from the track predicted to the next detection: head and feet "
+                        "back-projected with k-sigma margins, fixed aspect, whole image when lost.")
+      .input<Track>("track", "the fused person track (trigger)")
+      .input<PoseWithCovariance>("pose", "this robot's self-pose (latest)")
+      .input<CameraInfo>("camera", "intrinsics, mount and image size (latest)")
+      .optional_input<BiasEstimate>("bias", "self-position offset; the pose used is position - offset (latest)")
+      .output<RegionOfInterest>("roi", "where the detector should look next, full-image pixels")
+      .param(dbl("lead_time_ms", 257.0, 0.0, 60000.0, "predict the track to now + this (one detector period), ms"))
+      .param(dbl("k_sigma", 3.0, 0.0, 20.0, "margin above the head and below the feet, in standard deviations"))
+      .param(dbl("aspect", 4.0 / 3.0, 0.1, 10.0, "ROI width : height"))
+      .param(dbl("min_height_px", 30.0, 0.0, 1e5, "smallest ROI height, px"))
+      .param(dbl("lost_timeout_s", 3.0, 0.0, 1e6, "whole image when the track was not updated for this long, s"))
+      .param(dbl("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean, m"))
+      .param(dbl("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev, m"))
+      .param(dbl("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the prediction model (as the tracker), s"))
+      .param(list3("velocity_noise", {0.5, 0.5, 0.1}, "velocity noise of the prediction model, m^2/s^3"))
+      .param(list3("position_noise", {0.0, 0.0, 0.0}, "position random walk of the prediction model, m^2/s"));
+}
+
+Status ActiveRoiNode::open(const Params& p, const NodeContext& context) {
+  name_ = context.node_name;
+  estimation::DeceleratingModelParams mp;
+  mp.velocity_decay_time = p.get<double>("velocity_decay_time_s");
+  const auto& vn = p.get<std::vector<double>>("velocity_noise");
+  const auto& pn = p.get<std::vector<double>>("position_noise");
+  mp.velocity_noise = Eigen::Vector3d(vn[0], vn[1], vn[2]);
+  mp.position_noise = Eigen::Vector3d(pn[0], pn[1], pn[2]);
+  auto model = estimation::ExponentialDecelerationModel::create(mp);
+  if (!model) return model.status().with_context("active_roi");
+  model_ = *model;
+  options_.k_sigma = p.get<double>("k_sigma");
+  options_.aspect = p.get<double>("aspect");
+  options_.min_height_px = p.get<double>("min_height_px");
+  options_.height.mean = p.get<double>("person_height_mean");
+  options_.height.stddev = p.get<double>("person_height_stddev");
+  lead_ = from_millis(p.get<double>("lead_time_ms"));
+  lost_timeout_ = p.get<double>("lost_timeout_s");
+  stats_ = {};
+  return OkStatus();
+}
+
+Status ActiveRoiNode::process(ProcessContext& ctx) {
+  const Track* track = ctx.get<Track>("track");
+  if (!track) return ctx.did_not_run("active_roi: no track packet on this run");
+  const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+  if (!cam) return ctx.did_not_run("active_roi: no camera info yet on 'camera': the image size is unknown");
+  ++stats_.runs;
+  const geometry::CameraIntrinsics& K = cam->intrinsics;
+
+  auto fallback = [&](const std::string& category, const std::string& why) {
+    ++stats_.fallbacks;
+    ++stats_.fallback_reasons[category];
+    stats_.last_reason = why;
+    RegionOfInterest roi{0, 0, double(K.width), double(K.height), RegionOfInterest::Origin::kFallback};
+    ctx.emit("roi", roi);
+    return OkStatus();
+  };
+
+  if (!track->initialized) return fallback("uninitialized", "track not initialized: whole image");
+  if (!track->state.allFinite()) return fallback("invalid_track", "track state has a NaN/inf entry: whole image");
+  if (Status st = estimation::check_covariance(track->covariance, "track covariance"); !st.ok()) {
+    return fallback("invalid_track", st.message() + ": whole image");
+  }
+  const TimeNs now = ctx.now();
+  if (seconds(now - track->last_update) > lost_timeout_) {
+    return fallback("lost", "track not updated for " + std::to_string(seconds(now - track->last_update)) +
+                                " s (> lost_timeout_s): whole image");
+  }
+  const PoseWithCovariance* pose_in = ctx.get<PoseWithCovariance>("pose");
+  if (!pose_in) return fallback("no_pose", "no self-pose yet on 'pose': whole image");
+  if (Status st = geometry::validate_pose(*pose_in); !st.ok()) {
+    return fallback("bad_pose", "invalid self-pose (" + st.message() + "): whole image");
+  }
+  PoseWithCovariance pose = *pose_in;
+  if (const BiasEstimate* b = ctx.get<BiasEstimate>("bias")) {
+    if (b->offset.allFinite() && estimation::check_covariance(b->covariance, "bias").ok()) {
+      pose.pose.position -= b->offset;
+      pose.covariance.topLeftCorner<3, 3>() += b->covariance;
+    }
+  }
+
+  estimation::PersonState s;
+  s.mean = track->state;
+  s.covariance = track->covariance;
+  s.time = 0;
+  const TimeNs target = std::max(track->time, now + lead_);
+  if (Status st = model_.predict(s, seconds(target - track->time)); !st.ok()) {
+    return fallback("invalid_track", st.message());
+  }
+  auto roi = geometry::compute_active_roi(K, pose, cam->mount, s.mean.head<3>(),
+                                          s.covariance.topLeftCorner<3, 3>(), options_);
+  if (!roi) return fallback("invalid_input", roi.status().message() + ": whole image");
+  if (roi->use_whole_image()) {
+    return fallback(geometry::to_string(roi->status),
+                    std::string("predicted person ") + geometry::to_string(roi->status) + ": whole image");
+  }
+  ++stats_.from_track;
+  ctx.emit("roi", RegionOfInterest{roi->rect.x, roi->rect.y, roi->rect.width, roi->rect.height,
+                                   RegionOfInterest::Origin::kTrack});
+  return OkStatus();
+}
+
+void ActiveRoiNode::close() {
+  std::string reasons;
+  for (const auto& [k, v] : stats_.fallback_reasons) reasons += " " + k + "=" + std::to_string(v);
+  std::fprintf(stderr, "%s: active_roi: %llu runs, %llu from the track, %llu whole-image fallbacks;%s\n",
+               name_.c_str(), (unsigned long long)stats_.runs, (unsigned long long)stats_.from_track,
+               (unsigned long long)stats_.fallbacks, reasons.empty() ? " none" : reasons.c_str());
+}
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,66 @@
+#include "fixed_crop_node.hpp"
+
+#include <algorithm>
+
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/track.hpp>
+
+namespace mcdt::nodes {
+
+namespace {
+
+ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
+}
+
+/// [lo, lo + len) moved inside [0, size]; cut to [0, size] when longer.
+void place(double& lo, double& len, double size) {
+  if (len >= size) {
+    lo = 0;
+    len = size;
+    return;
+  }
+  lo = std::clamp(lo, 0.0, size - len);
+}
+
+}  // namespace
+
+NodeDescriptor FixedCropNode::describe() {
+  return NodeDescriptor("fixed_crop", NodeKind::kRoiPolicy,
+                        "ROI policy that always returns the same crop of the image, kept inside the image.")
+      .input<Track>("track", "paces the output (trigger); its content is not used")
+      .input<PoseWithCovariance>("pose", "unused (same ports as active_roi)")
+      .input<CameraInfo>("camera", "image size (latest)")
+      .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
+      .output<RegionOfInterest>("roi", "the crop, origin kFixed")
+      .param(dbl("center_u", 0.5, 0.0, 1.0, "crop centre column as a fraction of the image width"))
+      .param(dbl("center_v", 0.5, 0.0, 1.0, "crop centre row as a fraction of the image height"))
+      .param(dbl("height_fraction", 1.0, 0.01, 1.0, "crop height as a fraction of the image height"))
+      .param(dbl("aspect", 4.0 / 3.0, 0.1, 10.0, "crop width : height"));
+}
+
+Status FixedCropNode::open(const Params& p, const NodeContext&) {
+  center_u_ = p.get<double>("center_u");
+  center_v_ = p.get<double>("center_v");
+  height_fraction_ = p.get<double>("height_fraction");
+  aspect_ = p.get<double>("aspect");
+  return OkStatus();
+}
+
+Status FixedCropNode::process(ProcessContext& ctx) {
+  const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+  if (!cam) return ctx.did_not_run("fixed_crop: no camera info yet on 'camera': the image size is unknown");
+  const double W = cam->intrinsics.width, H = cam->intrinsics.height;
+  if (!(W > 0 && H > 0)) return ctx.did_not_run("fixed_crop: camera info has no image size (width/height <= 0)");
+  double h = height_fraction_ * H, w = aspect_ * h;
+  double x = center_u_ * W - 0.5 * w, y = center_v_ * H - 0.5 * h;
+  place(x, w, W);
+  place(y, h, H);
+  ctx.emit("roi", RegionOfInterest{x, y, w, h, RegionOfInterest::Origin::kFixed});
+  return OkStatus();
+}
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,308 @@
+#include "ekf_decel_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include <mcdt/estimation/covariance.hpp>
+#include <mcdt/estimation/kalman.hpp>
+#include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
+
+namespace mcdt::nodes {
+
+using estimation::PersonState;
+using estimation::PositionMeasurement;
+
+namespace {
+
+ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
+}
+ParamSpec integer(std::string name, std::int64_t def, double lo, double hi, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kInt, def, lo, hi, {}, {}, std::move(doc)};
+}
+ParamSpec list(std::string name, std::vector<double> def, double lo, double hi, std::string doc) {
+  const std::size_t n = def.size();
+  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), lo, hi, {}, n, std::move(doc)};
+}
+
+/// The smallest "symmetric" upper bound of two covariances D (positive definite) and A:
+/// S = D^1/2 V max(L, 1) V^T D^1/2 with D^-1/2 A D^-1/2 = V L V^T; S >= D and S >= A.
+Eigen::Matrix3d upper_bound(const Eigen::Matrix3d& D, const Eigen::Matrix3d& A) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ed(D);
+  const Eigen::Matrix3d Dh = ed.eigenvectors() * ed.eigenvalues().cwiseSqrt().asDiagonal() *
+                             ed.eigenvectors().transpose();
+  const Eigen::Matrix3d Dih = ed.eigenvectors() * ed.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() *
+                              ed.eigenvectors().transpose();
+  Eigen::Matrix3d W = Dih * A * Dih;
+  W = 0.5 * (W + W.transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ew(W);
+  const Eigen::Matrix3d M =
+      ew.eigenvectors() * ew.eigenvalues().cwiseMax(1.0).asDiagonal() * ew.eigenvectors().transpose();
+  Eigen::Matrix3d S = Dh * M * Dh;
+  return 0.5 * (S + S.transpose());
+}
+
+}  // namespace
+
+NodeDescriptor EkfDecelNode::describe() {
+  return NodeDescriptor("ekf_decel", NodeKind::kTracker,
+                        "EKF person tracker: exponentially decelerating model, sequential fusion of every "
+                        "robot's measurements in capture-time order (out-of-sequence cache), chi-square gate, "
+                        "nearest neighbour per message.")
+      .input<WorldMeasurements>("measurements",
+                                "world measurements from this and other robots (use policy: queue)")
+      .output<Track>("track", "the fused track after every processed message")
+      .param(dbl("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v: velocity decays to 10 % in this time, s"))
+      .param(list("velocity_noise", {0.5, 0.5, 0.1}, 0.0, 1e6, "velocity variance added per second (x, y, z), m^2/s^3"))
+      .param(list("position_noise", {0.0, 0.0, 0.0}, 0.0, 1e6, "extra position random walk (x, y, z), m^2/s"))
+      .param(list("initial_variance", {100, 100, 10, 1, 1, 0.5}, 1e-9, 1e9,
+                  "initial covariance diagonal [x, y, z, vx, vy, vz], m^2 and (m/s)^2"))
+      .param(dbl("init_inflation", 4.0, 1.0, 1e6,
+                 "a new track's position covariance bounds init_inflation * Q of its first measurement"))
+      .param(integer("cache_size", 30, 1, 10000, "out-of-sequence cache length, measurements"))
+      .param(dbl("gate_probability", 0.99, 0.5, 0.999999, "chi-square(3) gate: a true measurement passes with this probability"))
+      .param(integer("confirm_count", 2, 0, 1000, "gated updates before the track is reported initialized"))
+      .param(dbl("reset_gap_s", 10.0, 0.01, 1e9, "a message this much newer than the track restarts it, s"))
+      .param(dbl("backward_jump_s", 1.0, 0.0, 1e9,
+                 "a message older than the cache by more than this (a clock jump) restarts the track, s"))
+      .param(integer("reinit_after_rejections", 5, 0, 100000,
+                     "restart from the newest after this many consecutive gated-out measurements (0: never)"));
+}
+
+Status EkfDecelNode::open(const Params& p, const NodeContext& context) {
+  name_ = context.node_name;
+  robot_id_ = context.robot_id;
+  estimation::DeceleratingModelParams mp;
+  mp.velocity_decay_time = p.get<double>("velocity_decay_time_s");
+  const auto& vn = p.get<std::vector<double>>("velocity_noise");
+  const auto& pn = p.get<std::vector<double>>("position_noise");
+  const auto& iv = p.get<std::vector<double>>("initial_variance");
+  mp.velocity_noise = Eigen::Vector3d(vn[0], vn[1], vn[2]);
+  mp.position_noise = Eigen::Vector3d(pn[0], pn[1], pn[2]);
+  for (int i = 0; i < 6; ++i) mp.initial_variance[i] = iv[std::size_t(i)];
+  auto model = estimation::ExponentialDecelerationModel::create(mp);
+  if (!model) return model.status().with_context("ekf_decel");
+  model_ = *model;
+  filter_options_.capacity = std::size_t(p.get<std::int64_t>("cache_size"));
+  filter_options_.gate_probability = p.get<double>("gate_probability");
+  if (auto g = estimation::ChiSquareGate::make(3, *filter_options_.gate_probability); !g) {
+    return g.status().with_context("ekf_decel: gate_probability");
+  }
+  init_inflation_ = p.get<double>("init_inflation");
+  confirm_count_ = std::size_t(p.get<std::int64_t>("confirm_count"));
+  reset_gap_ = p.get<double>("reset_gap_s");
+  backward_jump_ = p.get<double>("backward_jump_s");
+  reinit_after_ = std::size_t(p.get<std::int64_t>("reinit_after_rejections"));
+  filter_.reset();
+  epoch_set_ = false;
+  stats_ = {};
+  return OkStatus();
+}
+
+std::size_t EkfDecelNode::accepted_updates() const {
+  if (!filter_) return 0;
+  const std::size_t g = filter_->gated_out();
+  return inserted_ > g ? inserted_ - g : 0;
+}
+
+void EkfDecelNode::start(const PositionMeasurement& m) {
+  PersonState s = model_.initial_state(m.z, m.time);
+  const Eigen::Matrix3d D = s.covariance.topLeftCorner<3, 3>();
+  s.covariance.topLeftCorner<3, 3>() = upper_bound(D, init_inflation_ * m.R);
+  filter_.emplace(model_, s, filter_options_);
+  cached_times_.clear();
+  base_time_ = m.time;
+  history_.assign(1, m);
+  history_complete_ = true;
+  inserted_ = 0;
+  confirmed_ = confirm_count_ == 0;
+  last_accepted_ = m.time;
+  reject_streak_ = 0;
+  ++stats_.starts;
+}
+
+void EkfDecelNode::insert(const PositionMeasurement& m) {
+  const std::size_t gated_before = filter_->gated_out();
+  auto r = filter_->insert(m);
+  if (!r) {  // validated before; only a numerical failure can land here
+    ++stats_.invalid;
+    stats_.last_reason = "filter rejected a measurement: " + r.status().message();
+    return;
+  }
+  if (*r == estimation::InsertOutcome::kDroppedTooOld) {
+    ++stats_.dropped_too_old;
+    return;
+  }
+  ++stats_.fused;
+  ++inserted_;
+  if (*r == estimation::InsertOutcome::kReordered) ++stats_.reordered;
+  cached_times_.insert(std::upper_bound(cached_times_.begin(), cached_times_.end(), m.time), m.time);
+  while (cached_times_.size() > filter_options_.capacity) {
+    base_time_ = cached_times_.front();
+    cached_times_.pop_front();
+  }
+  if (history_complete_) {
+    history_.push_back(m);
+    if (history_.size() > filter_options_.capacity + 1) {
+      history_complete_ = false;
+      history_.clear();
+    }
+  }
+  const bool accepted = filter_->gated_out() <= gated_before;
+  if (accepted) {
+    last_accepted_ = std::max(last_accepted_, m.time);
+    reject_streak_ = 0;
+  } else {
+    ++stats_.gated_out;
+    ++reject_streak_;
+  }
+  if (accepted_updates() >= confirm_count_) confirmed_ = true;
+  if (reinit_after_ > 0 && reject_streak_ >= reinit_after_) {
+    ++stats_.resets_rejections;
+    stats_.last_reason = "track restarted after " + std::to_string(reject_streak_) +
+                         " consecutive gated-out measurements";
+    start(m);
+  }
+}
+
+void EkfDecelNode::rebuild(const PositionMeasurement& m) {
+  std::vector<PositionMeasurement> all = history_;
+  all.push_back(m);
+  std::stable_sort(all.begin(), all.end(),
+                   [](const PositionMeasurement& a, const PositionMeasurement& b) { return a.time < b.time; });
+  const std::uint64_t starts = stats_.starts;
+  const std::uint64_t fused = stats_.fused;
+  start(all.front());
+  for (std::size_t i = 1; i < all.size(); ++i) insert(all[i]);
+  // A rebuild is one logical insert: keep the counters of the original ones.
+  stats_.starts = starts;
+  stats_.fused = fused + 1;
+  ++stats_.rebuilt;
+}
+
+Status EkfDecelNode::process(ProcessContext& ctx) {
+  const WorldMeasurements* wm = ctx.get<WorldMeasurements>("measurements");
+  if (!wm) return ctx.did_not_run("ekf_decel: no measurements packet on this run");
+  ++stats_.messages;
+  const TimeNs capture = ctx.stamp().capture_time;
+  if (!epoch_set_) {
+    epoch_ = capture;
+    epoch_set_ = true;
+  }
+  const double t = to_s(capture);
+
+  // ---- valid candidates --------------------------------------------------------------
+  std::vector<PositionMeasurement> cands;
+  std::vector<float> scores;
+  std::string invalid_reason;
+  for (std::size_t i = 0; i < wm->measurements.size(); ++i) {
+    const WorldMeasurement& w = wm->measurements[i];
+    ++stats_.measurements;
+    Status st = w.z.allFinite() ? estimation::check_positive_definite(w.covariance, "Q")
+                                : InvalidArgument("z has a NaN/inf entry");
+    if (!st.ok()) {
+      ++stats_.invalid;
+      invalid_reason = "measurement " + std::to_string(i) + " of robot " + std::to_string(wm->robot_id) +
+                       " rejected: " + st.message();
+      stats_.last_reason = invalid_reason;
+      continue;
+    }
+    cands.push_back(PositionMeasurement{t, w.z, w.covariance, int(wm->robot_id)});
+    scores.push_back(w.score);
+  }
+  if (!wm->measurements.empty() && cands.empty()) {
+    return ctx.did_not_run("ekf_decel: no valid measurement in the message (never fused): " + invalid_reason);
+  }
+
+  // ---- fuse -------------------------------------------------------------------------
+  if (!cands.empty()) {
+    if (filter_ && t - filter_->latest().time > reset_gap_) {
+      ++stats_.resets_gap;
+      stats_.last_reason = "track restarted after a gap of " + std::to_string(t - filter_->latest().time) + " s";
+      filter_.reset();
+    }
+    if (!filter_) {
+      const std::size_t best = std::size_t(std::max_element(scores.begin(), scores.end()) - scores.begin());
+      start(cands[best]);
+      stats_.fused += 1;
+      stats_.nn_discarded += cands.size() - 1;
+    } else {
+      // Nearest neighbour against the state at the message time (newest, for late ones).
+      PersonState ref = filter_->latest();
+      if (t > ref.time) {
+        if (auto pr = filter_->predicted(t)) ref = *pr;
+      }
+      std::size_t best = 0;
+      double best_nis = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < cands.size(); ++i) {
+        const Eigen::Vector3d y = cands[i].z - ref.mean.head<3>();
+        const double d2 =
+            estimation::mahalanobis_squared<3>(y, ref.covariance.topLeftCorner<3, 3>() + cands[i].R);
+        if (d2 < best_nis) {
+          best_nis = d2;
+          best = i;
+        }
+      }
+      stats_.nn_discarded += cands.size() - 1;
+      const PositionMeasurement& m = cands[best];
+      if (m.time < base_time_) {
+        if (filter_->latest().time - m.time > backward_jump_) {
+          ++stats_.resets_backward;
+          stats_.last_reason = "track restarted: capture time jumped back " +
+                               std::to_string(filter_->latest().time - m.time) + " s, beyond the cache";
+          start(m);
+          stats_.fused += 1;
+        } else if (history_complete_) {
+          rebuild(m);
+        } else {
+          ++stats_.dropped_too_old;
+          stats_.last_reason = "measurement older than the cache dropped";
+        }
+      } else {
+        insert(m);
+      }
+    }
+  }
+
+  // ---- publish ------------------------------------------------------------------------
+  Track track;
+  if (filter_) {
+    PersonState s = filter_->latest();
+    if (t > s.time) {
+      if (auto pr = filter_->predicted(t)) s = *pr;
+    }
+    track.initialized = confirmed_;
+    track.time = to_ns(s.time);
+    track.state = s.mean;
+    track.covariance = s.covariance;
+    track.last_update = to_ns(last_accepted_);
+  } else {
+    track.initialized = false;
+    track.time = capture;
+    track.last_update = 0;
+  }
+  const Stamp out_stamp{track.time, ++out_seq_, robot_id_};
+  ctx.emit("track", std::move(track), out_stamp);
+  return OkStatus();
+}
+
+void EkfDecelNode::close() {
+  std::fprintf(stderr,
+               "%s: ekf_decel: %llu messages, %llu measurements, %llu invalid, %llu fused, %llu gated out, "
+               "%llu nn-discarded, %llu reordered, %llu too old, %llu rebuilt, %llu starts "
+               "(resets: %llu gap, %llu backward, %llu rejections)\n",
+               name_.c_str(), (unsigned long long)stats_.messages, (unsigned long long)stats_.measurements,
+               (unsigned long long)stats_.invalid, (unsigned long long)stats_.fused,
+               (unsigned long long)stats_.gated_out, (unsigned long long)stats_.nn_discarded,
+               (unsigned long long)stats_.reordered, (unsigned long long)stats_.dropped_too_old,
+               (unsigned long long)stats_.rebuilt, (unsigned long long)stats_.starts,
+               (unsigned long long)stats_.resets_gap, (unsigned long long)stats_.resets_backward,
+               (unsigned long long)stats_.resets_rejections);
+}
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,114 @@
+#pragma once
+// ekf_decel: fuses world measurements of the person from every robot into one track
+// (paper Alg. 1 steps 4-7) with the exponentially decelerating model.
+//
+// Ports
+//   in  measurements (queue)  mcdt.WorldMeasurements/1   own and other robots' (fan-in)
+//   out track                 mcdt.Track/1               after every processed message
+//
+// Behaviour
+//   - Sequential EKF updates in capture-time order through
+//     estimation::OutOfSequenceFilter: a late message is inserted and the later ones
+//     re-filtered from the bounded cache (`cache_size`); older than the cache: dropped
+//     and counted (while the track is young and every measurement since its start is
+//     still held, the track is instead rebuilt from them, so the result does not depend
+//     on the arrival order).
+//   - Chi-square gate (`gate_probability`, 3 dof) on every measurement; among several
+//     measurements of one message, the nearest neighbour (smallest NIS against the state
+//     predicted to the message time; for a late message, the newest state) is fused,
+//     the others are discarded and counted.
+//   - Start: from the first measurement (the highest score of its message), velocity 0,
+//     humbly: position covariance the smallest upper bound of diag(initial_variance) and
+//     init_inflation * Q. The track is reported `initialized` only after
+//     `confirm_count` gated updates.
+//   - Reset: after a gap > `reset_gap_s` between the newest state and a message, on a
+//     backwards capture-time jump beyond the cache by more than `backward_jump_s`, and
+//     after `reinit_after_rejections` consecutive gated-out measurements (re-start from
+//     the newest).
+//   - Invalid measurements (NaN/inf z, Q not positive definite) are counted and never
+//     fused; a message with nothing valid is did_not_run with the reason.
+//   - Output: the state predicted to max(newest fused time, message capture time);
+//     stamp capture time = Track::time, robot id of the node.
+//
+//   - name: tracker
+//     plugin: ekf_decel
+//     params: {gate_probability: 0.99, cache_size: 30}
+//     inputs:
+//       measurements:
+//         - {from: project.measurements, policy: queue, size: 64}
+//         - {from: transport.measurements, policy: queue, size: 64}
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <mcdt/descriptor.hpp>
+#include <mcdt/estimation/decelerating_model.hpp>
+#include <mcdt/estimation/oos_filter.hpp>
+#include <mcdt/node.hpp>
+
+namespace mcdt::nodes {
+
+class EkfDecelNode : public Node {
+ public:
+  struct Stats {
+    std::uint64_t messages = 0;        ///< measurement messages processed
+    std::uint64_t measurements = 0;    ///< measurements seen
+    std::uint64_t invalid = 0;         ///< NaN/inf z or Q not positive definite: never fused
+    std::uint64_t nn_discarded = 0;    ///< not the nearest neighbour of their message
+    std::uint64_t fused = 0;           ///< inserted into the filter (gated or not)
+    std::uint64_t gated_out = 0;       ///< rejected by the chi-square gate when inserted
+    std::uint64_t dropped_too_old = 0; ///< older than the cache
+    std::uint64_t reordered = 0;       ///< late, inserted and re-filtered
+    std::uint64_t rebuilt = 0;         ///< young track rebuilt for a measurement older than its start
+    std::uint64_t starts = 0;          ///< tracks started (first, and after each reset)
+    std::uint64_t resets_gap = 0, resets_backward = 0, resets_rejections = 0;
+    std::string last_reason;           ///< the latest rejection / reset, in words
+  };
+
+  static NodeDescriptor describe();
+  Status open(const Params& params, const NodeContext& context) override;
+  Status process(ProcessContext& ctx) override;
+  void close() override;
+
+  const Stats& stats() const { return stats_; }
+  bool has_track() const { return filter_.has_value(); }
+  bool confirmed() const { return confirmed_; }
+  /// Gated updates fused since the track started (the initialiser not included).
+  std::size_t accepted_updates() const;
+
+ private:
+  double to_s(TimeNs t) const { return seconds(t - epoch_); }
+  TimeNs to_ns(double t) const { return epoch_ + from_seconds(t); }
+  void start(const estimation::PositionMeasurement& m);
+  /// Inserts into the filter with the bookkeeping; returns false when dropped.
+  void insert(const estimation::PositionMeasurement& m);
+  void rebuild(const estimation::PositionMeasurement& m);
+
+  std::string name_;
+  std::uint32_t robot_id_ = 0;
+  estimation::ExponentialDecelerationModel model_;
+  estimation::OosFilterOptions filter_options_;
+  double init_inflation_ = 4.0;
+  std::size_t confirm_count_ = 2;
+  double reset_gap_ = 10.0, backward_jump_ = 1.0;
+  std::size_t reinit_after_ = 5;
+
+  bool epoch_set_ = false;
+  TimeNs epoch_ = 0;
+  std::optional<estimation::OutOfSequenceFilter> filter_;
+  std::deque<double> cached_times_;  ///< mirror of the filter cache's times, sorted
+  double base_time_ = 0;             ///< older than this: outside the cache
+  std::vector<estimation::PositionMeasurement> history_;  ///< all since start, while complete
+  bool history_complete_ = false;
+  std::size_t inserted_ = 0;
+  bool confirmed_ = false;
+  double last_accepted_ = 0;
+  std::size_t reject_streak_ = 0;
+  std::uint64_t out_seq_ = 0;
+  Stats stats_;
+};
+
+}  // namespace mcdt::nodes

@@ -1,0 +1,324 @@
+#pragma once
+// Test support: a small cooperative-tracking simulation run entirely through NodeRunner
+// (box_to_world -> ekf_decel -> active_roi / full_frame, with spbc / no_bias), and the
+// shared scene pieces (camera, observer poses, noise-free and noisy person boxes).
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <mcdt/geometry/box_measurement.hpp>
+#include <mcdt/geometry/frames.hpp>
+#include <mcdt/geometry/pinhole.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
+#include <mcdt/testing/node_runner.hpp>
+
+#include "active_roi_node.hpp"
+#include "box_to_world_node.hpp"
+#include "ekf_decel_node.hpp"
+#include "fixed_crop_node.hpp"
+#include "full_frame_node.hpp"
+#include "no_bias_node.hpp"
+#include "spbc_node.hpp"
+
+namespace mcdt::simtest {
+
+using geometry::BoundingBox;
+using geometry::CameraIntrinsics;
+using geometry::CameraMount;
+using geometry::Pose;
+using testing::NodeRunner;
+
+inline CameraInfo reference_camera() {
+  CameraInfo c;
+  c.camera_id = "cam";
+  c.intrinsics = CameraIntrinsics::reference_simulated();
+  c.mount = CameraMount::reference();
+  return c;
+}
+
+/// An observer at horizontal distance `dist` and altitude `alt` from `target`, at
+/// bearing `phi` (rad, from the target), yawed to face the target.
+inline Pose observer_pose(const Eigen::Vector3d& target, double phi, double dist = 8.0, double alt = 8.0) {
+  Pose p;
+  p.position = Eigen::Vector3d(target.x() + dist * std::cos(phi), target.y() + dist * std::sin(phi), alt);
+  const Eigen::Vector2d d = target.head<2>() - p.position.head<2>();
+  p.rpy = Eigen::Vector3d(0, 0, std::atan2(d.y(), d.x()));
+  return p;
+}
+
+/// The noise-free box of an upright person of height H with centroid P (width 0.4 H).
+inline std::optional<BoundingBox> true_box(const CameraInfo& cam, const Pose& pose, const Eigen::Vector3d& P,
+                                           double H) {
+  const Eigen::Vector3d half(0, 0, 0.5 * H);
+  auto h = geometry::project_world_point(cam.intrinsics, pose, cam.mount, P + half);
+  auto f = geometry::project_world_point(cam.intrinsics, pose, cam.mount, P - half);
+  auto c = geometry::project_world_point(cam.intrinsics, pose, cam.mount, P);
+  if (!h || !f || !c) return std::nullopt;
+  const double height = f->pixel.y() - h->pixel.y();
+  const double w = 0.4 * height;
+  return BoundingBox{h->pixel.y(), f->pixel.y(), c->pixel.x() - 0.5 * w, c->pixel.x() + 0.5 * w};
+}
+
+inline bool inside(const RegionOfInterest& r, const BoundingBox& b) {
+  return b.left >= r.x && b.right <= r.x + r.width && b.top >= r.y && b.bottom <= r.y + r.height;
+}
+
+/// The paper's detector noise (Table I) relative to the ROI; edges beyond the ROI are
+/// truncated at its border. std::nullopt when missed (person < 10 % .. 30 % of the ROI
+/// height, or not overlapping it) or degenerate.
+inline std::optional<BoundingBox> noisy_box(const BoundingBox& t, const RegionOfInterest& roi, std::mt19937_64& rng,
+                                            bool allow_miss = true) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double cu = 0.5 * (t.left + t.right), cv = 0.5 * (t.top + t.bottom);
+  if (cu < roi.x || cu > roi.x + roi.width || cv < roi.y || cv > roi.y + roi.height) return std::nullopt;
+  const double rel = t.height() / roi.height;
+  if (allow_miss) {
+    const double p = rel < 0.1 ? 0.0 : rel < 0.3 ? (rel - 0.1) / 0.2 : 0.97;
+    if (u(rng) > p) return std::nullopt;
+  }
+  BoundingBox b;
+  b.top = t.top + n(rng) * std::sqrt(0.0014) * roi.height;
+  b.bottom = t.bottom + n(rng) * std::sqrt(0.0045) * roi.height;
+  b.left = t.left + n(rng) * std::sqrt(0.0039) * roi.width;
+  b.right = t.right + n(rng) * std::sqrt(0.0035) * roi.width;
+  b.top = std::max(b.top, roi.y);
+  b.bottom = std::min(b.bottom, roi.y + roi.height);
+  b.left = std::max(b.left, roi.x);
+  b.right = std::min(b.right, roi.x + roi.width);
+  if (!(b.bottom > b.top + 2) || !(b.right > b.left + 1)) return std::nullopt;
+  return b;
+}
+
+inline Box to_box(const BoundingBox& b, float score = 0.9f) {
+  Box x;
+  x.left = b.left;
+  x.top = b.top;
+  x.right = b.right;
+  x.bottom = b.bottom;
+  x.score = score;
+  x.class_id = 15;
+  return x;
+}
+
+/// A person walking at `speed` with a randomly wandering heading, 40 Hz steps.
+class Walker {
+ public:
+  Walker(std::uint64_t seed, double speed = 1.4) : rng_(seed), speed_(speed) {}
+  void step(double dt) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    turn_ += (-turn_ / 2.0) * dt + 0.5 * std::sqrt(dt) * n(rng_);  // OU turn rate, ~0.35 rad/s
+    heading_ += turn_ * dt;
+    p_ += speed_ * dt * Eigen::Vector3d(std::cos(heading_), std::sin(heading_), 0);
+  }
+  Eigen::Vector3d position() const { return p_; }
+
+ private:
+  std::mt19937_64 rng_;
+  double speed_;
+  double heading_ = 0.3, turn_ = 0.0;
+  Eigen::Vector3d p_{0, 0, 0.845};
+};
+
+enum class BiasMode { kNone, kSpbc, kNoBias };
+enum class RoiMode { kActive, kFullFrame, kFixedCrop };
+
+struct SimOptions {
+  std::uint64_t seed = 1;
+  double duration = 120.0;  ///< s
+  double person_height = 1.69;
+  BiasMode bias = BiasMode::kNone;
+  RoiMode roi = RoiMode::kActive;
+  Eigen::Vector3d robot1_offset = Eigen::Vector3d::Zero();  ///< reported = true + offset
+  double warmup = 20.0;     ///< s excluded from the error statistics
+  std::map<std::string, ParamValue> bias_params;  ///< spbc parameters (both robots)
+  bool bias_on_robot2 = true;  ///< false: robot 2 runs no bias node at all
+};
+
+struct SimResult {
+  int frames = 0, contained = 0, track_rois = 0, detections = 0, measurements = 0;
+  double rms3 = 0, rms2 = 0;  ///< fused position error after warm-up, m
+  int error_samples = 0;
+  Eigen::Vector3d bias1 = Eigen::Vector3d::Zero(), bias2 = Eigen::Vector3d::Zero();  ///< final estimates
+  double bias1_err_mean = 0;  ///< mean |bias1 - true offset| over the second half, m
+  std::vector<std::string> failures;
+};
+
+inline SimResult run_cooperative_sim(const SimOptions& o) {
+  SimResult res;
+  const CameraInfo cam = reference_camera();
+  std::mt19937_64 rng(o.seed * 7919 + 17);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Walker walker(o.seed);
+
+  struct Robot {
+    std::uint32_t id;
+    double phi;
+    double phase;
+    Eigen::Vector3d offset;
+    std::unique_ptr<NodeRunner> b2w, roi, bias;
+    Packet last_bias;
+    std::uint64_t seq = 0;
+  };
+  std::vector<Robot> robots(2);
+  robots[0].id = 1;
+  robots[0].phi = 0.0;
+  robots[0].phase = 0.0;
+  robots[0].offset = o.robot1_offset;
+  robots[1].id = 2;
+  robots[1].phi = 1.75;  // ~100 deg apart
+  robots[1].phase = 0.1285;
+  robots[1].offset = Eigen::Vector3d::Zero();
+  auto fail = [&](const std::string& what, const Status& st) {
+    if (res.failures.size() < 10) res.failures.push_back(what + ": " + st.to_string());
+  };
+  for (auto& r : robots) {
+    NodeContext ctx;
+    ctx.robot_id = r.id;
+    ctx.seed = o.seed + r.id;
+    ctx.node_name = "mav" + std::to_string(r.id) + "/project";
+    r.b2w = std::make_unique<NodeRunner>(NodeRunner::create<nodes::BoxToWorldNode>());
+    if (auto st = r.b2w->open({}, ctx); !st.ok()) fail("open box_to_world", st);
+    ctx.node_name = "mav" + std::to_string(r.id) + "/roi";
+    switch (o.roi) {
+      case RoiMode::kActive: r.roi = std::make_unique<NodeRunner>(NodeRunner::create<nodes::ActiveRoiNode>()); break;
+      case RoiMode::kFullFrame: r.roi = std::make_unique<NodeRunner>(NodeRunner::create<nodes::FullFrameNode>()); break;
+      case RoiMode::kFixedCrop: r.roi = std::make_unique<NodeRunner>(NodeRunner::create<nodes::FixedCropNode>()); break;
+    }
+    if (auto st = r.roi->open({}, ctx); !st.ok()) fail("open roi", st);
+    ctx.node_name = "mav" + std::to_string(r.id) + "/bias";
+    if (r.id == 2 && !o.bias_on_robot2) {
+      // no bias node
+    } else if (o.bias == BiasMode::kSpbc) {
+      r.bias = std::make_unique<NodeRunner>(NodeRunner::create<nodes::SpbcNode>());
+    } else if (o.bias == BiasMode::kNoBias) {
+      r.bias = std::make_unique<NodeRunner>(NodeRunner::create<nodes::NoBiasNode>());
+    }
+    if (r.bias) {
+      if (auto st = r.bias->open(o.bias == BiasMode::kSpbc ? o.bias_params : std::map<std::string, ParamValue>{}, ctx);
+          !st.ok())
+        fail("open bias", st);
+    }
+  }
+  NodeRunner tracker = NodeRunner::create<nodes::EkfDecelNode>();
+  {
+    NodeContext ctx;
+    ctx.node_name = "tracker";
+    if (auto st = tracker.open({}, ctx); !st.ok()) fail("open tracker", st);
+  }
+  Packet last_track;
+  Eigen::Vector3d follow = walker.position();  // where the formation centres (lags the person)
+
+  geometry::Matrix6d pose_cov = geometry::Matrix6d::Zero();
+  pose_cov.diagonal() << 0.06, 0.06, 0.01, 1e-5, 1e-5, 1e-5;
+
+  const double dt = 0.025;
+  const double period = 0.257;
+  std::vector<double> next{robots[0].phase + period, robots[1].phase + period};
+  double se3 = 0, se2 = 0, bias_err_sum = 0;
+  int bias_err_n = 0;
+  for (double t = 0; t < o.duration; t += dt) {
+    walker.step(dt);
+    follow += (walker.position() - follow) * (dt / 1.0);
+    for (std::size_t ri = 0; ri < robots.size(); ++ri) {
+      if (t + 1e-9 < next[ri]) continue;
+      Robot& r = robots[ri];
+      next[ri] += period;
+      const TimeNs now = from_seconds(t);
+      const Eigen::Vector3d P = walker.position();
+      const Pose true_pose = observer_pose(Eigen::Vector3d(follow.x(), follow.y(), P.z()), r.phi);
+      // Reported pose: true + constant offset + white noise drawn from its covariance.
+      PoseWithCovariance reported;
+      reported.pose = true_pose;
+      reported.pose.position += r.offset;
+      for (int i = 0; i < 3; ++i) reported.pose.position[i] += std::sqrt(pose_cov(i, i)) * n(rng);
+      for (int i = 0; i < 3; ++i) reported.pose.rpy[i] += std::sqrt(pose_cov(3 + i, 3 + i)) * n(rng);
+      reported.covariance = pose_cov;
+      const Stamp stamp{now, ++r.seq, r.id};
+
+      // 1) ROI from the latest track, predicted to this frame (computed one period ago).
+      Track uninit;
+      r.roi->set_input_packet("track", last_track ? last_track : make_packet(uninit, stamp));
+      r.roi->set_input("pose", reported, stamp);
+      r.roi->set_input("camera", cam, stamp);
+      if (r.bias && r.last_bias) r.roi->set_input_packet("bias", r.last_bias);
+      r.roi->set_now(now - from_millis(257));
+      if (auto st = r.roi->process(); !st.ok()) fail("roi", st);
+      const RegionOfInterest* roi = r.roi->last<RegionOfInterest>("roi");
+      if (!roi) continue;
+      if (roi->origin == RegionOfInterest::Origin::kTrack) ++res.track_rois;
+      auto tb = true_box(cam, true_pose, P, o.person_height);
+      if (!tb) continue;
+      ++res.frames;
+      if (inside(*roi, *tb)) ++res.contained;
+
+      // 2) Detect, project.
+      Detections det;
+      det.roi = *roi;
+      det.image_width = cam.intrinsics.width;
+      det.image_height = cam.intrinsics.height;
+      if (auto nb = noisy_box(*tb, *roi, rng)) {
+        det.boxes.push_back(to_box(*nb));
+        ++res.detections;
+      }
+      r.b2w->set_input("detections", det, stamp);
+      r.b2w->set_input("pose", reported, stamp);
+      r.b2w->set_input("camera", cam, stamp);
+      if (r.last_bias) r.b2w->set_input_packet("bias", r.last_bias);
+      if (auto st = r.b2w->process(); !st.ok()) fail("box_to_world", st);
+      auto outs = r.b2w->take_outputs("measurements");
+      if (outs.empty()) continue;
+      const Packet meas = outs.back();
+      res.measurements += int(meas.get<WorldMeasurements>()->measurements.size());
+
+      // 3) Bias (against the track before this measurement), then the tracker.
+      if (r.bias) {
+        r.bias->set_input_packet("measurements", meas);
+        if (last_track) r.bias->set_input_packet("track", last_track);
+        if (auto st = r.bias->process(); !st.ok()) fail("bias", st);
+        auto b = r.bias->take_outputs("bias");
+        if (!b.empty()) r.last_bias = b.back();
+      }
+      tracker.set_input_packet("measurements", meas);
+      if (auto st = tracker.process(); !st.ok()) fail("tracker", st);
+      auto tr = tracker.take_outputs("track");
+      if (!tr.empty()) last_track = tr.back();
+
+      // 4) Statistics.
+      const Track* trk = last_track.get<Track>();
+      if (trk && trk->initialized && t > o.warmup) {
+        const Eigen::Vector3d e = trk->state.head<3>() - P;
+        se3 += e.squaredNorm();
+        se2 += e.head<2>().squaredNorm();
+        ++res.error_samples;
+      }
+      if (ri == 0 && r.last_bias && t > 0.5 * o.duration) {
+        bias_err_sum += (r.last_bias.get<BiasEstimate>()->offset - r.offset).norm();
+        ++bias_err_n;
+      }
+    }
+  }
+  if (res.error_samples > 0) {
+    res.rms3 = std::sqrt(se3 / res.error_samples);
+    res.rms2 = std::sqrt(se2 / res.error_samples);
+  }
+  if (robots[0].last_bias) res.bias1 = robots[0].last_bias.get<BiasEstimate>()->offset;
+  if (robots[1].last_bias) res.bias2 = robots[1].last_bias.get<BiasEstimate>()->offset;
+  if (bias_err_n > 0) res.bias1_err_mean = bias_err_sum / bias_err_n;
+  return res;
+}
+
+}  // namespace mcdt::simtest
