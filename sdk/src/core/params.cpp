@@ -1,6 +1,7 @@
 // Parameter checking: the boundary between YAML (or code) and a node's open().
 #include "mcdt/params.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -24,17 +25,10 @@ namespace {
 std::string fmt_number(double d) {
   if (std::isnan(d)) return "nan";
   if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-  std::ostringstream os;
-  os.precision(std::numeric_limits<double>::max_digits10);
-  // Shortest representation that round-trips, without trailing noise for simple values.
-  for (int prec = 1; prec <= 17; ++prec) {
-    std::ostringstream t;
-    t.precision(prec);
-    t << d;
-    if (std::stod(t.str()) == d) return t.str();
-  }
-  os << d;
-  return os.str();
+  // Shortest text that reads back as the same double: "10", "0.1", "1e+09".
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, d);
+  return std::string(buf, r.ptr);
 }
 
 std::string quote(const std::string& s) {

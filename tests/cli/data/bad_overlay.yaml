@@ -1,0 +1,3 @@
+overlay: typo
+overrides:
+  "doubler.gian": 3

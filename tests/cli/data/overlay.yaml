@@ -1,0 +1,3 @@
+overlay: triple
+overrides:
+  "doubler.gain": 3

@@ -1,0 +1,5 @@
+pipeline: mode
+mode: fast
+nodes:
+  - name: source
+    plugin: fake_source

@@ -1,0 +1,4 @@
+pipeline: name
+nodes:
+  - name: 1st-source
+    plugin: fake_source

@@ -1,0 +1,6 @@
+pipeline: threads
+executors:
+  - {name: gpu, threads: 0}
+nodes:
+  - name: source
+    plugin: fake_source

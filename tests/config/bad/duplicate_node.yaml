@@ -1,0 +1,6 @@
+pipeline: dup
+nodes:
+  - name: source
+    plugin: fake_source
+  - name: source
+    plugin: fake_source

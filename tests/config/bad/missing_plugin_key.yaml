@@ -1,0 +1,4 @@
+pipeline: noplugin
+nodes:
+  - name: source
+    params: {rate: 5}

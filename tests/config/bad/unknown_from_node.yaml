@@ -1,0 +1,8 @@
+pipeline: from
+nodes:
+  - name: source
+    plugin: fake_source
+  - name: sink
+    plugin: fake_sink
+    inputs:
+      in: sorce.out

@@ -1,0 +1,5 @@
+pipeline: typo
+nodes:
+  - name: source
+    plugin: fake_source
+    prams: {rate: 5}

@@ -1,0 +1,4 @@
+pipeline: typo
+nodse:
+  - name: source
+    plugin: fake_source

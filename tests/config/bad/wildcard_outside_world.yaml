@@ -1,0 +1,6 @@
+pipeline: wildcard
+nodes:
+  - name: sink
+    plugin: fake_sink
+    inputs:
+      in: "*/det.out"
