@@ -7,6 +7,7 @@ pkgs=(
   libboost-dev libboost-filesystem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev
+  python3-onnx python3-numpy opencv-doc
 )
 missing=()
 for p in "${pkgs[@]}"; do

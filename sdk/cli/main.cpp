@@ -5,6 +5,7 @@
 //   mcdt validate FILE [--overlay FILE]... [--plugin-path DIR]...
 //   mcdt plugins [--plugin-path DIR]...
 //   mcdt inspect TYPE [--plugin-path DIR]...
+//   mcdt eval FILE [--seeds N] [--jobs J] [--out DIR] [--duration S] [--scenario NAME]... [--dataset NAME]...
 //
 // Exit codes: 0 success; 1 usage, configuration or lookup error (nothing ran);
 // 2 the run started and failed.
@@ -29,6 +30,8 @@
 #include <mcdt/engine.hpp>
 #include <mcdt/plugin_host.hpp>
 #include <mcdt/version.hpp>
+
+#include "eval_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -368,6 +371,21 @@ int main(int argc, char** argv) {
   inspect->add_option("TYPE", type, "Node type name, e.g. gain")->required();
   add_common(inspect, common);
 
+  mcdt::cli::EvalArgs eval_args;
+  auto* eval = app.add_subcommand("eval", "Run the paper's experiment matrix; write tables and plots");
+  eval->add_option("FILE", eval_args.file, "Evaluation YAML file, e.g. pipelines/eval/paper.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  eval->add_option("--seeds", eval_args.seeds, "Override the number of seeds");
+  eval->add_option("--duration", eval_args.duration, "Override the simulated seconds per run")->type_name("S");
+  eval->add_option("--jobs,-j", eval_args.jobs, "Runs in parallel (default: one per core)");
+  eval->add_option("--out,-o", eval_args.out_dir, "Output folder for results.md, results.csv, plots/")
+      ->capture_default_str();
+  eval->add_option("--scenario", eval_args.scenarios, "Only this scenario; repeatable")->allow_extra_args(false);
+  eval->add_option("--dataset", eval_args.datasets, "Only this dataset; repeatable")->allow_extra_args(false);
+  eval->add_option("--plugin-path,-P", eval_args.plugin_paths, "Also load plugins from DIR; repeatable")
+      ->allow_extra_args(false);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -380,5 +398,6 @@ int main(int argc, char** argv) {
   if (*validate) return cmd_validate(file, common);
   if (*plugins) return cmd_plugins(common);
   if (*inspect) return cmd_inspect(type, common);
+  if (*eval) return mcdt::cli::run_eval(eval_args);
   return 1;
 }

@@ -1,0 +1,7 @@
+#include <mcdt/plugin.hpp>
+
+#include "opencv_dnn.hpp"
+
+MCDT_PLUGIN("opencv_dnn", "Any OpenCV-DNN detector (Caffe SSD, ONNX SSD / YOLO) on the ROI") {
+  plugin.add<mcdt::DetectorNode<mcdt::vision::OpenCvDnn>>();
+}

@@ -1,0 +1,5 @@
+add_library(mcdt_tiled_nodes STATIC tiled_roi.cpp)
+target_link_libraries(mcdt_tiled_nodes PUBLIC mcdt::sdk)
+target_include_directories(mcdt_tiled_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(mcdt_tiled_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mcdt_add_plugin(mcdt_tiled SOURCES plugin.cpp LIBRARIES mcdt_tiled_nodes)

@@ -1,0 +1,5 @@
+add_library(mcdt_video_nodes STATIC video_source.cpp)
+target_link_libraries(mcdt_video_nodes PUBLIC mcdt::sdk PRIVATE yaml-cpp)
+target_include_directories(mcdt_video_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(mcdt_video_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mcdt_add_plugin(mcdt_video SOURCES plugin.cpp LIBRARIES mcdt_video_nodes)
