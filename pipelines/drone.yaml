@@ -22,7 +22,9 @@ nodes:
     plugin: box_to_world
     inputs:
       detections: detector.detections
-      pose: {from: world/sim.pose, accept: own}
+      # every pose enters a short history: a frame is projected with the pose at its
+      # capture time, 257 ms before its detections are published
+      pose: {from: world/sim.pose, accept: own, policy: queue, size: 64}
       camera: {from: world/sim.camera, accept: own}
       bias: {from: bias.bias, feedback: true}
 

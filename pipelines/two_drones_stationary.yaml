@@ -13,7 +13,7 @@ world:
       tick_hz: 40
       params: {scenario: stationary, robot_ids: [1, 2]}
       inputs:
-        commands: {from: "*/controller.command", policy: queue, size: 64}
+        commands: {from: "*/controller.command", policy: queue, size: 64, feedback: true}
     # Every robot's measurements meet here; each robot's `rx` link takes the others'.
     - name: bus
       plugin: measurement_link

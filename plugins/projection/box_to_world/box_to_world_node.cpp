@@ -25,7 +25,8 @@ NodeDescriptor BoxToWorldNode::describe() {
                         "from the self-pose, the camera and an upright-person height prior; "
                         "optional self-position bias correction.")
       .input<Detections>("detections", "boxes of one frame, full-image pixels (trigger)")
-      .input<PoseWithCovariance>("pose", "the robot's self-pose with 6x6 covariance (latest)")
+      .input<PoseWithCovariance>("pose",
+                                 "the robot's self-pose with 6x6 covariance (queue: every pose enters the history)")
       .input<CameraInfo>("camera", "intrinsics and camera mount (latest)")
       .optional_input<BiasEstimate>(
           "bias", "self-position offset to remove before projecting (latest; feedback edge from spbc)")
@@ -45,7 +46,9 @@ NodeDescriptor BoxToWorldNode::describe() {
                        "reported z: propagated (E[P]), point (solve at nominal inputs) or debiased"})
       .param(dbl("min_score", 0.0, 0.0, 1.0, "boxes with a lower detector score are skipped"))
       .param(ParamSpec{"class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
-                       "only boxes of this class id are used (-1: any)"});
+                       "only boxes of this class id are used (-1: any)"})
+      .param(dbl("max_pose_gap_ms", 100.0, 0.0, 1e6,
+                 "a frame is projected only with a pose within this time of its capture time, ms"));
 }
 
 Status BoxToWorldNode::open(const Params& p, const NodeContext& context) {
@@ -67,6 +70,7 @@ Status BoxToWorldNode::open(const Params& p, const NodeContext& context) {
                                        : geometry::MeasurementMean::kPropagated;
   min_score_ = p.get<double>("min_score");
   class_id_ = static_cast<int>(p.get<std::int64_t>("class_id"));
+  max_pose_gap_ = from_millis(p.get<double>("max_pose_gap_ms"));
   stats_ = {};
   return OkStatus();
 }
@@ -86,16 +90,35 @@ void BoxToWorldNode::reject_box(const std::string& category, const std::string& 
 }
 
 Status BoxToWorldNode::process(ProcessContext& ctx) {
+  if (const Packet p = ctx.input("pose")) {
+    auto pose = p.share<PoseWithCovariance>();
+    if (pose && pose != last_pose_) {  // a latest port shows the same packet on every run
+      last_pose_ = pose;
+      Status st = geometry::validate_pose(*pose);
+      if (st.ok()) st = estimation::check_covariance(pose->covariance, "self-pose covariance");
+      bad_pose_ = st.ok() ? std::string() : st.message();
+      if (st.ok()) poses_.add(p.stamp().capture_time, *pose);
+    }
+  }
   const Detections* det = ctx.get<Detections>("detections");
-  if (!det) return ctx.did_not_run("box_to_world: no detections packet on this run");
+  if (!det) return OkStatus();  // a pose-only run: the pose went into the history
   ++stats_.frames;
   stats_.boxes += det->boxes.size();
 
   // ---- whole-frame inputs ------------------------------------------------------------
-  const PoseWithCovariance* pose_in = ctx.get<PoseWithCovariance>("pose");
-  if (!pose_in) {
+  if (!bad_pose_.empty()) return reject_frame(ctx, "bad_pose", "invalid self-pose: " + bad_pose_);
+  if (poses_.empty()) {
     return reject_frame(ctx, "no_pose", "no self-pose received yet on input 'pose' (is localization connected?)");
   }
+  const std::optional<PoseWithCovariance> pose_at_capture = poses_.at(ctx.stamp().capture_time, max_pose_gap_);
+  if (!pose_at_capture) {
+    return reject_frame(ctx, "no_pose_at_capture",
+                        "no self-pose within " + std::to_string(seconds(max_pose_gap_) * 1e3) +
+                            " ms of the frame's capture time (newest pose " +
+                            std::to_string(seconds(ctx.stamp().capture_time - poses_.newest_time()) * 1e3) +
+                            " ms before it)");
+  }
+  const PoseWithCovariance* pose_in = &*pose_at_capture;
   auto camera = ctx.input("camera").share<CameraInfo>();
   if (!camera) {
     return reject_frame(ctx, "no_camera",
@@ -108,9 +131,6 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
     valid_camera_ = camera;
   }
   const geometry::CameraIntrinsics& K = camera->intrinsics;
-  if (Status st = geometry::validate_pose(*pose_in); !st.ok()) {
-    return reject_frame(ctx, "bad_pose", "invalid self-pose: " + st.message());
-  }
   PoseWithCovariance pose = *pose_in;
   if (const BiasEstimate* bias = ctx.get<BiasEstimate>("bias")) {
     if (!bias->offset.allFinite()) {

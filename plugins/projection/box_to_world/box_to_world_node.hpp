@@ -3,10 +3,15 @@
 //
 // Ports
 //   in  detections (trigger)          mcdt.Detections/1   boxes in full-image pixels + the ROI
-//   in  pose       (latest)           mcdt.Pose/1         the robot's self-pose with covariance
+//   in  pose       (queue or latest)  mcdt.Pose/1         the robot's self-pose with covariance
 //   in  camera     (latest)           mcdt.CameraInfo/1   intrinsics and mount
 //   in  bias       (latest, optional) mcdt.Bias/1         self-position offset (SPBC); feedback edge
 //   out measurements                  mcdt.WorldMeasurements/1, stamp of the detections
+//
+// Poses are kept in a short history and each frame is projected with the pose at its
+// capture time (a detection is published a detector period after its frame): wire
+// `pose` with `policy: queue` so every pose reaches the history; with `latest` only the
+// pose present at each detection is buffered, and the nearest one is used.
 //
 // Every box that passes the checks becomes one measurement (the tracker makes the
 // nearest-neighbour choice); the math is geometry::edge_variances + geometry::box_to_world.
@@ -25,7 +30,7 @@
 //     params: {person_height_mean: 1.69, person_height_stddev: 0.1}
 //     inputs:
 //       detections: detector.detections
-//       pose: localization.pose
+//       pose: {from: localization.pose, policy: queue, size: 64}
 //       camera: camera.info
 //       bias: {from: spbc.bias, feedback: true, policy: latest}
 
@@ -36,7 +41,9 @@
 
 #include <mcdt/descriptor.hpp>
 #include <mcdt/geometry/box_measurement.hpp>
+#include <mcdt/geometry/pose_history.hpp>
 #include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/pose.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
@@ -75,6 +82,10 @@ class BoxToWorldNode : public Node {
   int class_id_ = -1;
   // The last camera that passed CameraIntrinsics::validate() (checked once per packet).
   std::shared_ptr<const CameraInfo> valid_camera_;
+  geometry::PoseHistory poses_;
+  std::shared_ptr<const PoseWithCovariance> last_pose_;
+  std::string bad_pose_;  ///< why the newest pose was refused ("" when it was fine)
+  TimeNs max_pose_gap_ = 0;
   Stats stats_;
 };
 

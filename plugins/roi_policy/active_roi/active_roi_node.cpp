@@ -32,7 +32,9 @@ NodeDescriptor ActiveRoiNode::describe() {
       .input<CameraInfo>("camera", "intrinsics, mount and image size (latest)")
       .optional_input<BiasEstimate>("bias", "self-position offset; the pose used is position - offset (latest)")
       .output<RegionOfInterest>("roi", "where the detector should look next, full-image pixels")
-      .param(dbl("lead_time_ms", 257.0, 0.0, 60000.0, "predict the track to now + this (one detector period), ms"))
+      .param(dbl("lead_time_ms", 0.0, 0.0, 60000.0,
+                 "predict the track to now + this: when the ROI will be used, ms (0: the detector starts its next "
+                 "frame right after the zero-time detector -> tracker -> roi chain has run)"))
       .param(dbl("k_sigma", 3.0, 0.0, 20.0, "margin above the head and below the feet, in standard deviations"))
       .param(dbl("aspect", 4.0 / 3.0, 0.1, 10.0, "ROI width : height"))
       .param(dbl("min_height_px", 30.0, 0.0, 1e5, "smallest ROI height, px"))

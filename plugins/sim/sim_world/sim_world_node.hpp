@@ -27,7 +27,7 @@ namespace mcdt::sim {
 ///     tick_hz: 40
 ///     params: {scenario: square, robot_ids: [1, 2]}
 ///     inputs:
-///       commands: {from: "*/controller.command", policy: queue, size: 64}
+///       commands: {from: "*/controller.command", policy: queue, size: 64, feedback: true}
 class SimWorldNode : public Node {
  public:
   static NodeDescriptor describe();

@@ -60,8 +60,11 @@ struct InputBinding {
   std::size_t queue_size = 1;
   OverflowAction overflow = OverflowAction::kDropOldest;
   TimeNs sync_tolerance = 0;
-  /// A feedback edge may close a cycle (tracker -> ROI policy -> detector). It never
-  /// triggers; packets older than max_staleness (by capture time) are not delivered.
+  /// A feedback edge may close a cycle (tracker -> ROI policy -> detector). With policy
+  /// latest (the default) it never triggers, and packets older than max_staleness (by
+  /// capture time) are not delivered. With policy queue every packet is kept and
+  /// triggers the node (a loop whose every message counts, such as the commands of N
+  /// robots back to the simulated world).
   bool feedback = false;
   std::optional<TimeNs> max_staleness;
   RobotFilter accept = RobotFilter::kAll;

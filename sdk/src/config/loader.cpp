@@ -384,8 +384,9 @@ void parse_binding(const Ctx& c, const YAML::Node& v, const std::string& port, c
                                          nn, pl)) {
         b.policy = *p;
         policy_given = true;
-        if (b.feedback && *p != InputPolicy::kLatest)
-          c.error(x, what + ": a feedback edge never triggers; its policy must be latest, got " + x.Scalar(), nn, pl);
+        if (b.feedback && *p != InputPolicy::kLatest && *p != InputPolicy::kQueue)
+          c.error(x, what + ": a feedback edge is latest (never triggers) or queue (every packet triggers, none "
+                     "is lost); got " + x.Scalar(), nn, pl);
       }
     }
     if (auto x = v["size"]) {

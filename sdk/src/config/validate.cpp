@@ -287,10 +287,10 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
         local.error(bm, "input '" + b.port + "': sync tolerance must be >= 0", n.name, n.type);
       if (b.max_staleness && *b.max_staleness < 0)
         local.error(bm, "input '" + b.port + "': max_staleness must be >= 0", n.name, n.type);
-      if (b.feedback && b.policy != InputPolicy::kLatest)
+      if (b.feedback && b.policy != InputPolicy::kLatest && b.policy != InputPolicy::kQueue)
         local.error(bm,
-                    "input '" + b.port + "': a feedback edge never triggers; its policy must be latest, got " +
-                        to_string(b.policy),
+                    "input '" + b.port + "': a feedback edge is latest (never triggers) or queue (every packet "
+                        "triggers, none is lost); got " + to_string(b.policy),
                     n.name, n.type);
       if (b.external) {
         if (!b.from_node.empty())
