@@ -49,6 +49,8 @@ nodes:
       track: tracker.track
       pose: {from: world/sim.pose, accept: own}
       camera: {from: world/sim.camera, accept: own}
+      # the track lives in the bias-corrected frame: project it with the corrected pose
+      bias: {from: bias.bias, feedback: true}
 
   # Step 10: self-pose bias from own measurements against the fused estimate.
   - name: bias

@@ -9,10 +9,12 @@ scenarios:
   - {name: moving, fleet: ../two_drones_moving.yaml, reference: square, square_side: 3.0}
 datasets:
   - {name: Online, evaluate: [mav1, mav2]}
-  - {name: No SPBC, overlay: ../ablations/no_spbc.yaml, evaluate: [mav1, mav2]}
-  - {name: No AS-ROI, overlay: ../ablations/no_asroi.yaml, evaluate: [mav1, mav2]}
-  - {name: MAV 1 only, overlay: ../ablations/mav1_only.yaml, evaluate: [mav1]}
-  - {name: MAV 2 only, overlay: ../ablations/mav2_only.yaml, evaluate: [mav2]}
+  # Offline datasets, as in the paper: the estimation re-runs with one part disabled on
+  # the data of the online flight (same seed: same person, biases, noise; same flight).
+  - {name: No SPBC, overlay: ../ablations/no_spbc.yaml, evaluate: [mav1, mav2], replay_online_flight: true}
+  - {name: No AS-ROI, overlay: ../ablations/no_asroi.yaml, evaluate: [mav1, mav2], replay_online_flight: true}
+  - {name: MAV 1 only, overlay: ../ablations/mav1_only.yaml, evaluate: [mav1], replay_online_flight: true}
+  - {name: MAV 2 only, overlay: ../ablations/mav2_only.yaml, evaluate: [mav2], replay_online_flight: true}
 # The paper's figures (real flights), for the side-by-side table.
 paper:
   stationary:

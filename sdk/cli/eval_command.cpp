@@ -69,7 +69,7 @@ int run_eval(const EvalArgs& args) {
     else if (done == all || done % std::max(1, all / 10) == 0)
       fmt::print(stderr, "[mcdt eval] {}/{} runs, {:.0f} s\n", done, all, wall);
   };
-  auto runs = eval::run_all(spec, jobs, progress, args.plugin_paths);
+  auto runs = eval::run_all(spec, jobs, args.out_dir + "/flights", progress, args.plugin_paths);
   if (tty) fmt::print(stderr, "\n");
 
   if (auto st = eval::write_report(spec, runs, args.out_dir); !st.ok()) {

@@ -31,6 +31,8 @@ class SimulatedRobot {
                  const SelfPoseErrorParams& error, std::mt19937_64& bias_rng);
 
   void command(const ControlCommand& c) { cmd_ = c; }
+  /// Replaces the flown pose (a replayed flight); the bias keeps its own course.
+  void set_pose(const geometry::Pose& p) { pose_ = p; }
   /// Advances the flight and the bias random walk by dt.
   void step(double dt, std::mt19937_64& bias_rng);
   /// The self-pose the robot believes, with the covariance it reports.

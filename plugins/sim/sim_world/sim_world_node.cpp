@@ -1,6 +1,7 @@
 #include "sim_world_node.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <mcdt/geometry/pinhole.hpp>
 #include <mcdt/messages/camera_info.hpp>
@@ -64,7 +65,11 @@ NodeDescriptor SimWorldNode::describe() {
       .param(triple("bias_initial_variance", {0.5, 0.5, 1.0}, 0.0, 100.0, "initial self-position bias variance, m^2"))
       .param(triple("bias_walk_variance", {0.002, 0.002, 0.002}, 0.0, 10.0, "bias random walk, m^2/s"))
       .param(triple("position_variance", {0.06, 0.06, 0.01}, 0.0, 100.0, "self-position noise, reported and drawn, m^2"))
-      .param(triple("attitude_variance", {1e-4, 1e-4, 1e-4}, 0.0, 1.0, "attitude noise, reported and drawn, rad^2"));
+      .param(triple("attitude_variance", {1e-4, 1e-4, 1e-4}, 0.0, 1.0, "attitude noise, reported and drawn, rad^2"))
+      .param({"record_flight", ParamType::kString, std::string(), {}, {}, {}, {},
+              "write every robot's true pose per tick to this CSV at the end (empty: no)"})
+      .param({"replay_flight", ParamType::kString, std::string(), {}, {}, {}, {},
+              "fly this recorded CSV instead of following the commands (empty: fly)"});
 }
 
 Status SimWorldNode::open(const Params& p, const NodeContext& context) {
@@ -118,7 +123,22 @@ Status SimWorldNode::open(const Params& p, const NodeContext& context) {
     start.rpy = Eigen::Vector3d(0, 0, std::remainder(b + M_PI, 2 * M_PI));  // facing the person
     robots_.emplace_back(static_cast<std::uint32_t>(ids[i]), start, flight, error, bias_rng_);
   }
+  record_path_ = p.get<std::string>("record_flight");
+  replay_.reset();
+  if (const std::string& replay = p.get<std::string>("replay_flight"); !replay.empty()) {
+    auto log = FlightLog::read(replay);
+    if (!log) return log.status().with_context("replay_flight");
+    for (const auto& r : robots_)
+      if (!log->has_robot(r.id()))
+        return InvalidArgument("replay_flight " + replay + " has no rows for robot " + std::to_string(r.id()));
+    replay_ = std::move(*log);
+  }
   return OkStatus();
+}
+
+void SimWorldNode::close() {
+  if (record_path_.empty()) return;
+  if (Status st = record_.write(record_path_); !st.ok()) std::fprintf(stderr, "sim_world: %s\n", st.message().c_str());
 }
 
 Status SimWorldNode::process(ProcessContext& ctx) {
@@ -133,7 +153,11 @@ Status SimWorldNode::process(ProcessContext& ctx) {
   if (dt < 0) return InvalidArgument("clock went backwards");
   last_tick_ = ctx.now();
   person_->step(dt);
-  for (auto& r : robots_) r.step(dt, bias_rng_);
+  for (auto& r : robots_) {
+    r.step(dt, bias_rng_);
+    if (replay_) r.set_pose(replay_->at(r.id(), ctx.now()));
+    if (!record_path_.empty()) record_.add(ctx.now(), r.id(), r.true_pose());
+  }
   if (!started_) {
     for (const auto& r : robots_)
       ctx.emit("camera", CameraInfo{"cam" + std::to_string(r.id()), intrinsics_, mount_},

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -9,6 +11,7 @@
 #include <mcdt/geometry/frames.hpp>
 #include <mcdt/node.hpp>
 
+#include "flight_log.hpp"
 #include "person_motion.hpp"
 #include "robot_model.hpp"
 
@@ -28,11 +31,16 @@ namespace mcdt::sim {
 ///     params: {scenario: square, robot_ids: [1, 2]}
 ///     inputs:
 ///       commands: {from: "*/controller.command", policy: queue, size: 64, feedback: true}
+///
+/// `record_flight` writes every robot's true pose per tick to a CSV at close;
+/// `replay_flight` flies a recorded flight instead of following the commands (the
+/// paper's offline datasets re-ran the estimation on the online flight's data).
 class SimWorldNode : public Node {
  public:
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;
+  void close() override;
 
  private:
   void publish(ProcessContext& ctx);
@@ -44,6 +52,9 @@ class SimWorldNode : public Node {
   geometry::CameraIntrinsics intrinsics_;
   geometry::CameraMount mount_;
   std::mt19937_64 bias_rng_, noise_rng_;
+  std::optional<FlightLog> replay_;
+  std::string record_path_;
+  FlightLog record_;
   TimeNs last_tick_ = 0;
   bool started_ = false;
 };

@@ -81,6 +81,7 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
     if (root["track_port"]) spec.track_port = root["track_port"].as<std::string>();
     if (root["detections_port"]) spec.detections_port = root["detections_port"].as<std::string>();
     if (root["truth_port"]) spec.truth_port = root["truth_port"].as<std::string>();
+    if (root["world_node"]) spec.world_node = root["world_node"].as<std::string>();
     if (!(spec.duration_s > 0 && std::isfinite(spec.duration_s)))
       return InvalidArgument(where(path, root["duration_s"]) + ": duration_s must be a positive number of seconds");
     if (spec.seeds < 1) return InvalidArgument(where(path, root["seeds"]) + ": seeds must be >= 1");
@@ -101,6 +102,7 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
       ds.name = d["name"].as<std::string>();
       if (d["overlay"]) ds.overlay = absolute_from(path, d["overlay"].as<std::string>());
       for (const auto& r : d["evaluate"]) ds.evaluate.push_back(r.as<std::string>());
+      if (d["replay_online_flight"]) ds.replay_online_flight = d["replay_online_flight"].as<bool>();
       if (ds.evaluate.empty())
         return InvalidArgument(where(path, d) + ": dataset '" + ds.name + "' needs 'evaluate: [robot, ...]'");
       spec.datasets.push_back(ds);
@@ -123,11 +125,14 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
   }
   if (spec.scenarios.empty() || spec.datasets.empty())
     return InvalidArgument(path + ": needs at least one scenario and one dataset");
+  if (std::none_of(spec.datasets.begin(), spec.datasets.end(), [](const DatasetSpec& d) { return !d.replay_online_flight; }) )
+    return InvalidArgument(path + ": every dataset replays the online flight, but none flies it: "
+                                  "leave replay_online_flight off on one");
   return spec;
 }
 
 RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset,
-                   std::uint64_t seed, const std::vector<std::string>& plugin_dirs) {
+                   std::uint64_t seed, const FlightFiles& flight, const std::vector<std::string>& plugin_dirs) {
   RunOutcome out;
   out.scenario = scenario.name;
   out.dataset = dataset.name;
@@ -151,6 +156,16 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
       out.status = InvalidArgument(diags.str().empty() ? st.message() : diags.str());
       return out;
     }
+  }
+  if (!flight.record.empty() || !flight.replay.empty()) {
+    auto world = std::find_if(spec->nodes.begin(), spec->nodes.end(),
+                              [&](const NodeSpec& n) { return n.name == eval.world_node; });
+    if (world == spec->nodes.end()) {
+      out.status = NotFound(scenario.fleet + ": no node '" + eval.world_node + "' to record or replay the flight");
+      return out;
+    }
+    world->params.set("record_flight", flight.record);
+    world->params.set("replay_flight", flight.replay);
   }
   EngineOptions options;
   options.seed = seed;
@@ -228,33 +243,53 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
   return out;
 }
 
-std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std::function<void(int, int)>& progress,
+std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std::string& flight_dir,
+                                const std::function<void(int, int)>& progress,
                                 const std::vector<std::string>& plugin_dirs) {
+  // One job per scenario and seed: its online datasets, then its offline ones.
   struct Job {
     const ScenarioSpec* scenario;
-    const DatasetSpec* dataset;
     std::uint64_t seed;
   };
-  std::vector<Job> todo;
+  std::vector<Job> jobs_todo;
   for (const auto& sc : eval.scenarios)
-    for (const auto& ds : eval.datasets)
-      for (int s = 0; s < eval.seeds; ++s) todo.push_back({&sc, &ds, eval.first_seed + std::uint64_t(s)});
-  std::vector<RunOutcome> results(todo.size());
+    for (int s = 0; s < eval.seeds; ++s) jobs_todo.push_back({&sc, eval.first_seed + std::uint64_t(s)});
+  std::vector<const DatasetSpec*> order;
+  for (const auto& ds : eval.datasets)
+    if (!ds.replay_online_flight) order.push_back(&ds);
+  for (const auto& ds : eval.datasets)
+    if (ds.replay_online_flight) order.push_back(&ds);
+  std::error_code ec;
+  fs::create_directories(flight_dir, ec);
+
+  const int total = static_cast<int>(jobs_todo.size() * order.size());
+  std::vector<RunOutcome> results(static_cast<std::size_t>(total));
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
-      results[i] = run_one(eval, *todo[i].scenario, *todo[i].dataset, todo[i].seed, plugin_dirs);
-      const int d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, static_cast<int>(todo.size()));
+    for (std::size_t j; (j = next.fetch_add(1)) < jobs_todo.size();) {
+      const Job& job = jobs_todo[j];
+      const std::string file =
+          (fs::path(flight_dir) / (job.scenario->name + "_seed" + std::to_string(job.seed) + ".csv")).string();
+      bool recorded = false;
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        FlightFiles flight;
+        if (!order[k]->replay_online_flight && !recorded) flight.record = file, recorded = true;
+        if (order[k]->replay_online_flight) flight.replay = file;
+        RunOutcome& r = results[j * order.size() + k];
+        r = run_one(eval, *job.scenario, *order[k], job.seed, flight, plugin_dirs);
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(d, total);
+        }
       }
     }
   };
   std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
+  for (int t = 0; t < std::max(1, std::min<int>(jobs, static_cast<int>(jobs_todo.size()))); ++t)
+    threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   return results;
 }

@@ -46,6 +46,10 @@ struct DatasetSpec {
   std::string name;
   std::string overlay;                ///< absolute path, or empty
   std::vector<std::string> evaluate;  ///< robot names whose tracks are scored
+  /// Offline dataset: fly the flight recorded by the seed's online dataset (the first
+  /// dataset without this flag) instead of following this run's own controllers, as the
+  /// paper re-ran its offline datasets on the online flight's data.
+  bool replay_online_flight = false;
 };
 
 /// A row of the paper's tables.
@@ -63,6 +67,7 @@ struct EvaluationSpec {
   std::string track_port = "tracker.track";            ///< per robot
   std::string detections_port = "detector.detections"; ///< per robot
   std::string truth_port = "world/sim.truth";
+  std::string world_node = "world/sim";  ///< node with record_flight / replay_flight params
   std::vector<ScenarioSpec> scenarios;
   std::vector<DatasetSpec> datasets;
   std::map<std::string, std::map<std::string, PaperFigures>> paper;  ///< scenario -> dataset -> row
@@ -94,13 +99,23 @@ struct RunOutcome {
   double wall_seconds = 0;
 };
 
+/// How one run flies: its own controllers (optionally recording the flight), or a
+/// recorded flight.
+struct FlightFiles {
+  std::string record;  ///< write the flight here (empty: don't)
+  std::string replay;  ///< fly this recorded flight (empty: fly the controllers)
+};
+
 /// Runs one dataset of one scenario for one seed. `plugin_dirs` are searched in
 /// addition to the default plugin paths.
 RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset,
-                   std::uint64_t seed, const std::vector<std::string>& plugin_dirs = {});
+                   std::uint64_t seed, const FlightFiles& flight = {},
+                   const std::vector<std::string>& plugin_dirs = {});
 
 /// Runs the whole matrix on `jobs` threads; `progress(done, total)` after each run.
-std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs,
+/// Per scenario and seed, the online datasets run first and record their flight into
+/// `flight_dir` (<scenario>_seed<N>.csv); the offline ones replay it.
+std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std::string& flight_dir,
                                 const std::function<void(int, int)>& progress = {},
                                 const std::vector<std::string>& plugin_dirs = {});
 
