@@ -1,0 +1,5 @@
+# Geometry: frames, camera model, box -> world measurement, back-projection, active ROI.
+mcdt_add_gtest(geometry_frames_camera_test SOURCES frames_camera_test.cpp)
+mcdt_add_gtest(geometry_box_measurement_test SOURCES box_measurement_test.cpp)
+mcdt_add_gtest(geometry_back_projection_test SOURCES back_projection_test.cpp)
+mcdt_add_gtest(geometry_active_roi_test SOURCES active_roi_test.cpp)
