@@ -1,6 +1,7 @@
 #pragma once
 // Test support: a small cooperative-tracking simulation run entirely through NodeRunner
-// (box_to_world -> ekf_decel -> active_roi / full_frame, with spbc / no_bias), and the
+// (box_to_world -> ekf_decel -> active_roi / full_frame, with spbc / no_bias, optionally
+// with a per-robot reference tracker of the other robot's measurements for spbc), and the
 // shared scene pieces (camera, observer poses, noise-free and noisy person boxes).
 
 #include <cmath>
@@ -80,7 +81,7 @@ inline bool inside(const RegionOfInterest& r, const BoundingBox& b) {
 /// truncated at its border. std::nullopt when missed (person < 10 % .. 30 % of the ROI
 /// height, or not overlapping it) or degenerate.
 inline std::optional<BoundingBox> noisy_box(const BoundingBox& t, const RegionOfInterest& roi, std::mt19937_64& rng,
-                                            bool allow_miss = true) {
+                                            bool allow_miss = true, double noise_scale = 1.0) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double cu = 0.5 * (t.left + t.right), cv = 0.5 * (t.top + t.bottom);
@@ -91,10 +92,10 @@ inline std::optional<BoundingBox> noisy_box(const BoundingBox& t, const RegionOf
     if (u(rng) > p) return std::nullopt;
   }
   BoundingBox b;
-  b.top = t.top + n(rng) * std::sqrt(0.0014) * roi.height;
-  b.bottom = t.bottom + n(rng) * std::sqrt(0.0045) * roi.height;
-  b.left = t.left + n(rng) * std::sqrt(0.0039) * roi.width;
-  b.right = t.right + n(rng) * std::sqrt(0.0035) * roi.width;
+  b.top = t.top + n(rng) * noise_scale * std::sqrt(0.0014) * roi.height;
+  b.bottom = t.bottom + n(rng) * noise_scale * std::sqrt(0.0045) * roi.height;
+  b.left = t.left + n(rng) * noise_scale * std::sqrt(0.0039) * roi.width;
+  b.right = t.right + n(rng) * noise_scale * std::sqrt(0.0035) * roi.width;
   b.top = std::max(b.top, roi.y);
   b.bottom = std::min(b.bottom, roi.y + roi.height);
   b.left = std::max(b.left, roi.x);
@@ -146,6 +147,15 @@ struct SimOptions {
   double warmup = 20.0;     ///< s excluded from the error statistics
   std::map<std::string, ParamValue> bias_params;  ///< spbc parameters (both robots)
   bool bias_on_robot2 = true;  ///< false: robot 2 runs no bias node at all
+  std::optional<BiasMode> robot2_bias;  ///< robot 2's bias node when set (else `bias`)
+  /// A robot running spbc also gets `reference`: an ekf_decel fed only by the OTHER
+  /// robot's measurements (drone.yaml's ref_tracker).
+  bool reference = false;
+  double tail = 30.0;  ///< s at the end over which the tail statistics are taken
+  std::map<std::string, ParamValue> b2w_params;   ///< box_to_world parameters (both robots)
+  /// Detector edge-noise std relative to the paper's (Table I); box_to_world is told the
+  /// same (its edge_rel_var_* scaled by its square) unless b2w_params set them.
+  double edge_noise_scale = 1.0;
 };
 
 struct SimResult {
@@ -154,6 +164,11 @@ struct SimResult {
   int error_samples = 0;
   Eigen::Vector3d bias1 = Eigen::Vector3d::Zero(), bias2 = Eigen::Vector3d::Zero();  ///< final estimates
   double bias1_err_mean = 0;  ///< mean |bias1 - true offset| over the second half, m
+  // Over the last `tail` seconds, sampled at robot 1's frames:
+  Eigen::Vector3d bias1_tail = Eigen::Vector3d::Zero(), bias2_tail = Eigen::Vector3d::Zero();  ///< mean estimates
+  double bias1_err_tail = 0;  ///< mean |bias1 - true offset 1|, m
+  double rel_err_tail = 0;    ///< mean |(bias1 - bias2) - (offset1 - offset2)|, m
+  std::optional<nodes::SpbcNode::Stats> spbc1, spbc2;  ///< the spbc nodes' statistics at the end
   std::vector<std::string> failures;
 };
 
@@ -169,8 +184,8 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
     double phi;
     double phase;
     Eigen::Vector3d offset;
-    std::unique_ptr<NodeRunner> b2w, roi, bias;
-    Packet last_bias;
+    std::unique_ptr<NodeRunner> b2w, roi, bias, ref;
+    Packet last_bias, last_ref;
     std::uint64_t seq = 0;
   };
   std::vector<Robot> robots(2);
@@ -191,7 +206,14 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
     ctx.seed = o.seed + r.id;
     ctx.node_name = "mav" + std::to_string(r.id) + "/project";
     r.b2w = std::make_unique<NodeRunner>(NodeRunner::create<nodes::BoxToWorldNode>());
-    if (auto st = r.b2w->open({}, ctx); !st.ok()) fail("open box_to_world", st);
+    std::map<std::string, ParamValue> b2w_params = o.b2w_params;
+    const double s2 = o.edge_noise_scale * o.edge_noise_scale;
+    for (const auto& [edge, var] : {std::pair<const char*, double>{"edge_rel_var_top", 0.0014},
+                                    {"edge_rel_var_bottom", 0.0045}, {"edge_rel_var_left", 0.0039},
+                                    {"edge_rel_var_right", 0.0035}}) {
+      if (s2 != 1.0 && !b2w_params.count(edge)) b2w_params[edge] = var * s2;
+    }
+    if (auto st = r.b2w->open(b2w_params, ctx); !st.ok()) fail("open box_to_world", st);
     ctx.node_name = "mav" + std::to_string(r.id) + "/roi";
     switch (o.roi) {
       case RoiMode::kActive: r.roi = std::make_unique<NodeRunner>(NodeRunner::create<nodes::ActiveRoiNode>()); break;
@@ -200,17 +222,24 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
     }
     if (auto st = r.roi->open({}, ctx); !st.ok()) fail("open roi", st);
     ctx.node_name = "mav" + std::to_string(r.id) + "/bias";
+    const BiasMode mode = r.id == 2 && o.robot2_bias ? *o.robot2_bias : o.bias;
     if (r.id == 2 && !o.bias_on_robot2) {
       // no bias node
-    } else if (o.bias == BiasMode::kSpbc) {
+    } else if (mode == BiasMode::kSpbc) {
       r.bias = std::make_unique<NodeRunner>(NodeRunner::create<nodes::SpbcNode>());
-    } else if (o.bias == BiasMode::kNoBias) {
+    } else if (mode == BiasMode::kNoBias) {
       r.bias = std::make_unique<NodeRunner>(NodeRunner::create<nodes::NoBiasNode>());
     }
     if (r.bias) {
-      if (auto st = r.bias->open(o.bias == BiasMode::kSpbc ? o.bias_params : std::map<std::string, ParamValue>{}, ctx);
+      if (auto st = r.bias->open(mode == BiasMode::kSpbc ? o.bias_params : std::map<std::string, ParamValue>{}, ctx);
           !st.ok())
         fail("open bias", st);
+    }
+    if (r.bias && mode == BiasMode::kSpbc && o.reference) {
+      NodeContext rctx;
+      rctx.node_name = "mav" + std::to_string(r.id) + "/ref_tracker";
+      r.ref = std::make_unique<NodeRunner>(NodeRunner::create<nodes::EkfDecelNode>());
+      if (auto st = r.ref->open({}, rctx); !st.ok()) fail("open ref_tracker", st);
     }
   }
   NodeRunner tracker = NodeRunner::create<nodes::EkfDecelNode>();
@@ -230,6 +259,9 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
   std::vector<double> next{robots[0].phase + period, robots[1].phase + period};
   double se3 = 0, se2 = 0, bias_err_sum = 0;
   int bias_err_n = 0;
+  Eigen::Vector3d tail1 = Eigen::Vector3d::Zero(), tail2 = Eigen::Vector3d::Zero();
+  double tail_err = 0, tail_rel = 0;
+  int tail_n = 0;
   for (double t = 0; t < o.duration; t += dt) {
     walker.step(dt);
     follow += (walker.position() - follow) * (dt / 1.0);
@@ -270,7 +302,7 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       det.roi = *roi;
       det.image_width = cam.intrinsics.width;
       det.image_height = cam.intrinsics.height;
-      if (auto nb = noisy_box(*tb, *roi, rng)) {
+      if (auto nb = noisy_box(*tb, *roi, rng, true, o.edge_noise_scale)) {
         det.boxes.push_back(to_box(*nb));
         ++res.detections;
       }
@@ -288,9 +320,18 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       if (r.bias) {
         r.bias->set_input_packet("measurements", meas);
         if (last_track) r.bias->set_input_packet("track", last_track);
+        if (r.ref && r.last_ref) r.bias->set_input_packet("reference", r.last_ref);
         if (auto st = r.bias->process(); !st.ok()) fail("bias", st);
         auto b = r.bias->take_outputs("bias");
         if (!b.empty()) r.last_bias = b.back();
+      }
+      // The other robots' reference trackers get this robot's measurements (never their own).
+      for (std::size_t rj = 0; rj < robots.size(); ++rj) {
+        if (rj == ri || !robots[rj].ref) continue;
+        robots[rj].ref->set_input_packet("measurements", meas);
+        if (auto st = robots[rj].ref->process(); !st.ok()) fail("ref_tracker", st);
+        auto rt = robots[rj].ref->take_outputs("track");
+        if (!rt.empty()) robots[rj].last_ref = rt.back();
       }
       tracker.set_input_packet("measurements", meas);
       if (auto st = tracker.process(); !st.ok()) fail("tracker", st);
@@ -309,6 +350,16 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
         bias_err_sum += (r.last_bias.get<BiasEstimate>()->offset - r.offset).norm();
         ++bias_err_n;
       }
+      if (ri == 0 && r.last_bias && t > o.duration - o.tail) {
+        const Eigen::Vector3d b1 = r.last_bias.get<BiasEstimate>()->offset;
+        const Eigen::Vector3d b2 =
+            robots[1].last_bias ? robots[1].last_bias.get<BiasEstimate>()->offset : Eigen::Vector3d::Zero();
+        tail1 += b1;
+        tail2 += b2;
+        tail_err += (b1 - r.offset).norm();
+        tail_rel += ((b1 - b2) - (r.offset - robots[1].offset)).norm();
+        ++tail_n;
+      }
     }
   }
   if (res.error_samples > 0) {
@@ -318,6 +369,18 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
   if (robots[0].last_bias) res.bias1 = robots[0].last_bias.get<BiasEstimate>()->offset;
   if (robots[1].last_bias) res.bias2 = robots[1].last_bias.get<BiasEstimate>()->offset;
   if (bias_err_n > 0) res.bias1_err_mean = bias_err_sum / bias_err_n;
+  if (tail_n > 0) {
+    res.bias1_tail = tail1 / tail_n;
+    res.bias2_tail = tail2 / tail_n;
+    res.bias1_err_tail = tail_err / tail_n;
+    res.rel_err_tail = tail_rel / tail_n;
+  }
+  for (std::size_t ri = 0; ri < robots.size(); ++ri) {
+    if (!robots[ri].bias) continue;
+    if (auto* n = dynamic_cast<nodes::SpbcNode*>(&robots[ri].bias->node<Node>())) {
+      (ri == 0 ? res.spbc1 : res.spbc2) = n->stats();
+    }
+  }
   return res;
 }
 

@@ -10,7 +10,8 @@ NodeDescriptor NoBiasNode::describe() {
   return NodeDescriptor("no_bias", NodeKind::kBias,
                         "Always a zero self-position offset with zero covariance (No-SPBC ablation).")
       .input<WorldMeasurements>("measurements", "this robot's own measurements (trigger); paces the output")
-      .input<Track>("track", "unused (same ports as spbc)")
+      .optional_input<Track>("track", "unused (same ports as spbc)")
+      .optional_input<Track>("reference", "unused (same ports as spbc)")
       .output<BiasEstimate>("bias", "offset 0 m, covariance 0");
 }
 

@@ -4,7 +4,8 @@
 // reported pose unchanged.
 //
 //   in  measurements (trigger) mcdt.WorldMeasurements/1   paces the output
-//   in  track        (latest)  mcdt.Track/1               unused
+//   in  track        (latest, optional)  mcdt.Track/1     unused
+//   in  reference    (latest, optional)  mcdt.Track/1     unused
 //   out bias                   mcdt.Bias/1                offset 0, covariance 0
 //
 //   - name: bias

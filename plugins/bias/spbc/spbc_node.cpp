@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <limits>
 
+#include <Eigen/LU>
+
 #include <mcdt/estimation/covariance.hpp>
 #include <mcdt/messages/command.hpp>
 #include <mcdt/messages/track.hpp>
@@ -26,15 +28,25 @@ Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; 
 NodeDescriptor SpbcNode::describe() {
   return NodeDescriptor("spbc", NodeKind::kBias,
                         "Self-pose (position) bias correction: a Kalman filter on this robot's position offset, "
-                        "observed as own measurement minus fused track.")
+                        "observed as own measurement minus a reference track of the other robots' measurements "
+                        "(or, without one, minus the fused track).")
       .input<WorldMeasurements>("measurements", "this robot's own measurements (trigger; wire accept: own)")
-      .input<Track>("track", "the fused track (latest)")
+      .optional_input<Track>("track",
+                             "the fused track (latest); biased toward zero by the own-measurement share - "
+                             "used only without a reference")
+      .optional_input<Track>("reference",
+                             "a track built WITHOUT this robot's measurements (latest), e.g. a tracker fed by "
+                             "the others' measurements only: an independent residual")
       .output<BiasEstimate>("bias", "position offset o and covariance; corrected = reported - o")
       .param(dbl("decay_time_s", 30.0, 0.1, 1e9, "the offset decays to 10 % in this time without updates, s"))
       .param(list3("process_noise", {0.02, 0.02, 0.02}, 0.0, "offset variance added per second (x, y, z), m^2/s"))
       .param(list3("initial_variance", {1.0, 1.0, 3.0}, 1e-9, "initial offset variances (x, y, z), m^2"))
       .param(dbl("gate_probability", 0.99, 0.5, 0.999999,
                  "chi-square(3) gate on the offset innovation; outside it the measurement is not used"))
+      .param(ParamSpec{"residual", ParamType::kString, std::string("auto"), {}, {},
+                       {"auto", "reference", "track"}, {},
+                       "what the own measurement is compared with: auto (reference from its first packet on, "
+                       "track until then), reference only, or track only"})
       .param(ParamSpec{"measurements_corrected", ParamType::kBool, true, {}, {}, {}, {},
                        "box_to_world already removed this node's last published offset (its bias input is wired)"})
       .param(dbl("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the model predicting the track to z's time, s"))
@@ -61,6 +73,11 @@ Status SpbcNode::open(const Params& p, const NodeContext& context) {
   if (!g) return g.status().with_context("spbc");
   gate_ = *g;
   corrected_ = p.get<bool>("measurements_corrected");
+  const std::string& residual = p.get<std::string>("residual");
+  residual_ = residual == "reference" ? Residual::kReference
+              : residual == "track"   ? Residual::kTrack
+                                      : Residual::kAuto;
+  seen_reference_ = false;
   started_ = false;
   published_.setZero();
   stats_ = {};
@@ -86,29 +103,27 @@ Status SpbcNode::process(ProcessContext& ctx) {
   const double t = seconds(capture - epoch_);
   MCDT_RETURN_IF_ERROR(filter_.predict(t).with_context("spbc"));
 
-  const Track* track = ctx.get<Track>("track");
+  const Track* reference = ctx.get<Track>("reference");
+  if (reference) seen_reference_ = true;
+  const bool use_reference =
+      residual_ == Residual::kReference || (residual_ == Residual::kAuto && seen_reference_);
+  const Track* track = use_reference ? reference : ctx.get<Track>("track");
+  const char* which = use_reference ? "reference" : "track";
   const Eigen::Vector3d applied = corrected_ ? published_ : Eigen::Vector3d::Zero();
   if (wm->measurements.empty()) {
     // nothing to learn from
   } else if (!track || !track->initialized) {
     ++stats_.no_track;
-    stats_.last_reason = "no initialized track: offset not updated";
+    stats_.last_reason = std::string("no initialized ") + which + ": offset not updated";
   } else if (!track->state.allFinite() ||
              !estimation::check_covariance(track->covariance, "track covariance").ok()) {
     ++stats_.invalid;
-    stats_.last_reason = "track has NaN/inf or a non-PSD covariance: not used";
+    stats_.last_reason = std::string(which) + " has NaN/inf or a non-PSD covariance: not used";
   } else {
     // The track at the measurement's capture time.
-    estimation::PersonState s;
-    s.mean = track->state;
-    s.covariance = track->covariance;
-    s.time = 0;
-    const double dt = seconds(capture - track->time);
-    if (dt >= 0) {
-      MCDT_RETURN_IF_ERROR(model_.predict(s, dt).with_context("spbc"));
-    } else {
-      s.mean.head<3>() += dt * s.mean.tail<3>();  // slightly newer track: step back linearly
-    }
+    auto predicted = track_at(*track, capture);
+    if (!predicted) return predicted.status().with_context("spbc");
+    const estimation::PersonState& s = *predicted;
     const Eigen::Vector3d p = s.mean.head<3>();
     const Eigen::Matrix3d Ppp = s.covariance.topLeftCorner<3, 3>();
     std::size_t best = wm->measurements.size();
@@ -138,6 +153,11 @@ Status SpbcNode::process(ProcessContext& ctx) {
           stats_.last_reason = r.status().message();
         } else {
           ++stats_.updates;
+          ++(use_reference ? stats_.updates_reference : stats_.updates_track);
+          const Eigen::Matrix3d noise = w.covariance + Ppp;
+          stats_.noise_variance_sum += noise.diagonal();
+          stats_.information_sum += noise.inverse().diagonal();
+          stats_.nis_sum += best_nis;
         }
       }
     }
@@ -150,12 +170,28 @@ Status SpbcNode::process(ProcessContext& ctx) {
   return OkStatus();
 }
 
+Result<estimation::PersonState> SpbcNode::track_at(const Track& track, TimeNs capture) const {
+  estimation::PersonState s;
+  s.mean = track.state;
+  s.covariance = track.covariance;
+  s.time = 0;
+  const double dt = seconds(capture - track.time);
+  if (dt >= 0) {
+    MCDT_RETURN_IF_ERROR(model_.predict(s, dt));
+  } else {
+    s.mean.head<3>() += dt * s.mean.tail<3>();  // slightly newer track: step back linearly
+  }
+  return s;
+}
+
 void SpbcNode::close() {
   const Eigen::Vector3d o = filter_.offset();
   std::fprintf(stderr,
-               "%s: spbc: %llu messages, %llu updates, %llu gated out, %llu without track, %llu invalid, "
-               "%llu foreign; offset (%.3f, %.3f, %.3f) m\n",
+               "%s: spbc: %llu messages, %llu updates (%llu against the reference, %llu against the fused "
+               "track), %llu gated out, %llu without track, %llu invalid, %llu foreign; offset (%.3f, %.3f, "
+               "%.3f) m\n",
                name_.c_str(), (unsigned long long)stats_.messages, (unsigned long long)stats_.updates,
+               (unsigned long long)stats_.updates_reference, (unsigned long long)stats_.updates_track,
                (unsigned long long)stats_.gated_out, (unsigned long long)stats_.no_track,
                (unsigned long long)stats_.invalid, (unsigned long long)stats_.foreign, o.x(), o.y(), o.z());
 }

@@ -14,6 +14,12 @@
 /// fused position covariance plus the measurement's; their correlation through the
 /// robot's own contribution to p is ignored, as in the reference).
 ///
+/// Which p: when p is a track built WITHOUT this robot's measurements (a tracker of the
+/// other robots' measurements; the spbc node's `reference` input), z and p are
+/// independent, the noise P_pp + R_z is exact and the whole offset is observed - relative
+/// to the robots that built p. When p is the fused track, it contains z's own share w, the
+/// residual sees only (1 - w) of the offset (biased toward zero) and P_pp + R_z is wrong.
+///
 /// When the measurement was already made with a corrected pose (the pipeline applies
 /// the current estimate before projecting, box_to_world's `bias` input), pass the offset
 /// that was applied: z_raw = z + applied_offset, so the observation of o is
