@@ -19,6 +19,13 @@ world:
       plugin: measurement_link
       inputs:
         in: {from: "*/b2w.measurements", policy: queue, size: 64}
+    # Says how well each robot tracked, at the end of the run.
+    - name: score
+      plugin: track_score
+      inputs:
+        tracks: {from: "*/tracker.track", policy: queue, size: 256}
+        detections: {from: "*/detector.detections", policy: queue, size: 256}
+        truth: sim.truth
 robots:
   - {name: mav1, id: 1, pipeline: drone.yaml}
   - {name: mav2, id: 2, pipeline: drone.yaml}

@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-build/bin/mcdt run "${1:-pipelines/demo.yaml}"
+build/bin/mcdt run "${1:-pipelines/two_drones_moving.yaml}"

@@ -134,7 +134,10 @@ TEST(Cli, InspectUnknownTypeSuggests) {
   CliRun r = mcdt("inspect " + demo() + "gian");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(contains(r.out, "did you mean 'gain'?")) << r.out;
-  EXPECT_TRUE(contains(r.out, "known node types: counter_source, gain, scalar_printer")) << r.out;
+  // The list holds every loaded type, sorted (the plugin directory has all the SDK's).
+  EXPECT_TRUE(contains(r.out, "known node types: ")) << r.out;
+  EXPECT_TRUE(contains(r.out, "counter_source, ")) << r.out;
+  EXPECT_TRUE(contains(r.out, ", gain, ")) << r.out;
 }
 
 TEST(Cli, NoSubcommandIsAUsageError) {

@@ -48,6 +48,7 @@ struct BoxToWorldTest : ::testing::Test {
 
 TEST_F(BoxToWorldTest, NoiseFreeBoxGivesTheTruthWithinItsCovariance) {
   NodeRunner r = open({{"mean", std::string("point")}});
+  r.set_input("pose", pose, Stamp{from_seconds(2.0), 5, 1});  // the pose at the frame's capture time
   r.set_input("detections", detections({to_box(tb)}), Stamp{from_seconds(2.0), 5, 1});
   ASSERT_TRUE(r.process().ok());
   const WorldMeasurements* wm = r.last<WorldMeasurements>("measurements");
@@ -74,7 +75,7 @@ TEST_F(BoxToWorldTest, CovarianceIsHonestOverNoisyBoxes) {
       PoseWithCovariance reported = pose;
       for (int k = 0; k < 3; ++k) reported.pose.position[k] += std::sqrt(pose.covariance(k, k)) * g(rng);
       for (int k = 0; k < 3; ++k) reported.pose.rpy[k] += std::sqrt(pose.covariance(3 + k, 3 + k)) * g(rng);
-      r.set_input("pose", reported);
+      r.set_input("pose", reported, Stamp{from_seconds(i), std::uint64_t(i), 1});
       r.set_input("detections", detections({to_box(*nb)}), Stamp{from_seconds(i), std::uint64_t(i), 1});
       ASSERT_TRUE(r.process().ok());
       const WorldMeasurements* wm = r.last<WorldMeasurements>("measurements");
@@ -216,11 +217,20 @@ TEST_F(BoxToWorldTest, BadPoseCameraOrBiasRejectTheFrame) {
     ASSERT_TRUE(r.process().ok());
     EXPECT_TRUE(r.last_did_not_run());
     EXPECT_NE(r.last_did_not_run_reason().find("camera"), std::string::npos);
-    r.clear_input("pose");
+    EXPECT_TRUE(r.outputs("measurements").empty());
+  }
+  {
+    // No pose ever received; then a pose far from the frame's capture time.
+    NodeRunner r = NodeRunner::create<nodes::BoxToWorldNode>();
+    ASSERT_TRUE(r.open().ok());
     r.set_input("camera", cam);
-    r.set_input("detections", detections({to_box(tb)}));
+    r.set_input("detections", detections({to_box(tb)}), Stamp{from_seconds(5.0), 1, 1});
     ASSERT_TRUE(r.process().ok());
     EXPECT_NE(r.last_did_not_run_reason().find("self-pose"), std::string::npos);
+    r.set_input("pose", pose, Stamp{from_seconds(1.0), 1, 1});
+    r.set_input("detections", detections({to_box(tb)}), Stamp{from_seconds(5.0), 2, 1});
+    ASSERT_TRUE(r.process().ok());
+    EXPECT_NE(r.last_did_not_run_reason().find("capture time"), std::string::npos) << r.last_did_not_run_reason();
     EXPECT_EQ(r.node<nodes::BoxToWorldNode>().stats().frames_rejected, 2u);
     EXPECT_TRUE(r.outputs("measurements").empty());
   }

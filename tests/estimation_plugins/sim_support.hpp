@@ -220,7 +220,10 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       case RoiMode::kFullFrame: r.roi = std::make_unique<NodeRunner>(NodeRunner::create<nodes::FullFrameNode>()); break;
       case RoiMode::kFixedCrop: r.roi = std::make_unique<NodeRunner>(NodeRunner::create<nodes::FixedCropNode>()); break;
     }
-    if (auto st = r.roi->open({}, ctx); !st.ok()) fail("open roi", st);
+    // This harness computes the ROI one detector period before the frame it is used on.
+    std::map<std::string, ParamValue> roi_params;
+    if (o.roi == RoiMode::kActive) roi_params["lead_time_ms"] = 257.0;
+    if (auto st = r.roi->open(roi_params, ctx); !st.ok()) fail("open roi", st);
     ctx.node_name = "mav" + std::to_string(r.id) + "/bias";
     const BiasMode mode = r.id == 2 && o.robot2_bias ? *o.robot2_bias : o.bias;
     if (r.id == 2 && !o.bias_on_robot2) {

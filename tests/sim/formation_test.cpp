@@ -35,7 +35,8 @@ NodeRunner open_controller(std::uint32_t robot_id = 1) {
   auto r = NodeRunner::create<mcdt::control::FormationNode>();
   mcdt::NodeContext ctx;
   ctx.robot_id = robot_id;
-  EXPECT_TRUE(r.open({{"gain", 0.5}, {"max_speed", 100.0}, {"max_yaw_rate", 100.0}}, ctx).ok());
+  const auto st = r.open({{"gain", 0.5}, {"max_speed", 30.0}, {"max_yaw_rate", 10.0}}, ctx);
+  EXPECT_TRUE(st.ok()) << st.to_string();
   return r;
 }
 

@@ -34,9 +34,11 @@ NodeRunner open_detector(std::map<std::string, mcdt::ParamValue> params, std::ui
 
 TEST(SimSsd, EdgeNoiseVariancesMatchTheRoiRelativeModel) {
   auto r = open_detector({{"false_positive_rate", 0.0}, {"max_detection_chance", 1.0}});
-  // A 400x300 ROI (4:3) around a 200 px person: relative height 0.5, far from the ROI border.
-  const mcdt::RegionOfInterest roi{800, 300, 400, 300, mcdt::RegionOfInterest::Origin::kTrack};
-  const auto view = view_with_box(350, 550, 960, 1040);
+  // A 533x400 ROI (4:3) around a 200x240 px box: relative height 0.5, each edge at least
+  // 4 sigma from the ROI border (no clamping) and the width 4.8 sigma from inverting.
+  const double roi_w = 1600.0 / 3.0;
+  const mcdt::RegionOfInterest roi{1000 - roi_w / 2, 250, roi_w, 400, mcdt::RegionOfInterest::Origin::kTrack};
+  const auto view = view_with_box(350, 550, 880, 1120);
   r.set_input("roi", roi);
   const int n = 20000;
   double s[4] = {0, 0, 0, 0}, q[4] = {0, 0, 0, 0};
@@ -49,11 +51,11 @@ TEST(SimSsd, EdgeNoiseVariancesMatchTheRoiRelativeModel) {
     if (d->boxes.empty()) continue;
     ++detected;
     const auto& b = d->boxes[0];
-    const double e[4] = {(b.top - 350) / 300.0, (b.bottom - 550) / 300.0, (b.left - 960) / 400.0,
-                         (b.right - 1040) / 400.0};
+    const double e[4] = {(b.top - 350) / 400.0, (b.bottom - 550) / 400.0, (b.left - 880) / roi_w,
+                         (b.right - 1120) / roi_w};
     for (int k = 0; k < 4; ++k) s[k] += e[k], q[k] += e[k] * e[k];
   }
-  EXPECT_EQ(detected, n);
+  EXPECT_GE(detected, n - 5);  // an inverted box (noise > width) is a miss: ~1e-6 here
   const double expected[4] = {0.0014, 0.0045, 0.0039, 0.0035};
   for (int k = 0; k < 4; ++k) {
     const double mean = s[k] / n, var = q[k] / n - mean * mean;
@@ -64,7 +66,10 @@ TEST(SimSsd, EdgeNoiseVariancesMatchTheRoiRelativeModel) {
 }
 
 TEST(SimSsd, DetectionChanceFollowsRelativeHeight) {
-  auto r = open_detector({{"false_positive_rate", 0.0}});
+  // Edge noise made negligible: a small box under the paper's ROI-relative noise is often
+  // inverted (a miss); here only the chance function is measured.
+  auto r = open_detector({{"false_positive_rate", 0.0}, {"rel_var_top", 1e-8}, {"rel_var_bottom", 1e-8},
+                          {"rel_var_left", 1e-8}, {"rel_var_right", 1e-8}});
   const double roi_h = 600;
   const mcdt::RegionOfInterest roi{600, 200, 800, roi_h, mcdt::RegionOfInterest::Origin::kTrack};
   r.set_input("roi", roi);
@@ -107,15 +112,19 @@ TEST(SimSsd, PersonCutByTheRoiGivesATruncatedBox) {
 }
 
 TEST(SimSsd, NoRoiMeansTheWholeImageAndPersonOutsideTheRoiIsMissed) {
-  auto r = open_detector({{"false_positive_rate", 0.0}, {"max_detection_chance", 1.0}});
+  auto r = open_detector({{"false_positive_rate", 0.0}, {"max_detection_chance", 1.0}, {"rel_var_left", 1e-8},
+                          {"rel_var_right", 1e-8}, {"rel_var_top", 1e-8}, {"rel_var_bottom", 1e-8}});
   r.set_input("view", view_with_box(400, 800, 960, 1080));
   ASSERT_TRUE(r.process().ok());
   const auto* d = r.last<mcdt::Detections>("detections");
+  ASSERT_NE(d, nullptr) << r.last_did_not_run_reason();
   EXPECT_EQ(d->roi.width, 2040);
   EXPECT_EQ(d->roi.height, 1086);
   EXPECT_EQ(d->boxes.size(), 1u);  // 400/1086 = 37 % of the image: always detected at chance 1
   r.set_input("roi", mcdt::RegionOfInterest{0, 0, 400, 300, mcdt::RegionOfInterest::Origin::kTrack});
+  r.set_input("view", view_with_box(400, 800, 960, 1080));  // the trigger port was consumed
   ASSERT_TRUE(r.process().ok());
+  ASSERT_NE(r.last<mcdt::Detections>("detections"), nullptr);
   EXPECT_TRUE(r.last<mcdt::Detections>("detections")->boxes.empty());
 }
 
@@ -143,3 +152,22 @@ TEST(SimSsd, RejectsAnInvertedChanceRamp) {
 }
 
 }  // namespace
+
+TEST(SimSsd, NoiseThatInvertsTheBoxIsAMiss) {
+  // Whole 2040 px wide frame, a 60 px wide person: left/right noise sd 127 px.
+  auto r = open_detector({{"false_positive_rate", 0.0}, {"max_detection_chance", 1.0}});
+  int detected = 0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    r.set_input("view", view_with_box(300, 800, 990, 1050), mcdt::Stamp{i, std::uint64_t(i), 1});
+    ASSERT_TRUE(r.process().ok());
+    for (const auto& b : r.last<mcdt::Detections>("detections")->boxes) {
+      EXPECT_GT(b.right, b.left);
+      EXPECT_GT(b.bottom, b.top);
+      ++detected;
+    }
+  }
+  // P(width > 1 px) with width ~ N(60, 127^2 + 120^2) (edges clamped to the image aside).
+  EXPECT_GT(detected, n / 2);
+  EXPECT_LT(detected, n * 3 / 4);
+}

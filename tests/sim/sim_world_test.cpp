@@ -7,6 +7,7 @@
 
 #include <mcdt/eval/metrics.hpp>
 #include <mcdt/geometry/box_measurement.hpp>
+#include <mcdt/geometry/pinhole.hpp>
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
 #include <mcdt/messages/pose.hpp>
@@ -62,9 +63,19 @@ TEST(SimWorld, TrueBoxInvertsExactlyThroughTheMeasurementModel) {
     const auto* v = p.get<mcdt::SimulatedView>();
     ASSERT_NE(v, nullptr);
     if (!v->person_in_front) continue;
+    // Top and bottom are exactly the projections of head and feet.
+    const Eigen::Vector3d half(0, 0, 1.69 / 2);
+    auto head = mcdt::geometry::project_world_point(cam->intrinsics, v->true_pose, cam->mount, v->person_position + half);
+    auto feet = mcdt::geometry::project_world_point(cam->intrinsics, v->true_pose, cam->mount, v->person_position - half);
+    ASSERT_TRUE(head.ok() && feet.ok());
+    EXPECT_NEAR(v->person_box.top, head->pixel.y(), 1e-9);
+    EXPECT_NEAR(v->person_box.bottom, feet->pixel.y(), 1e-9);
+    // The measurement model puts the centroid on the box's centre column; under
+    // perspective the segment's projection is slanted and the centre column is the mean
+    // of head and feet columns, so the noiseless solve is off by a few millimetres.
     auto c = mcdt::geometry::solve_person_centroid(v->person_box, 1.69, cam->intrinsics, v->true_pose, cam->mount);
     ASSERT_TRUE(c.ok()) << c.status().to_string();
-    EXPECT_LT((*c - v->person_position).norm(), 1e-6);
+    EXPECT_LT((*c - v->person_position).norm(), 5e-3);
     EXPECT_NEAR(v->person_position.z(), 1.69 / 2, 1e-12);
     ++checked;
   }

@@ -1,0 +1,5 @@
+add_library(mcdt_track_score_nodes STATIC track_score_node.cpp)
+target_link_libraries(mcdt_track_score_nodes PUBLIC mcdt::sdk)
+target_include_directories(mcdt_track_score_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(mcdt_track_score_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mcdt_add_plugin(mcdt_track_score SOURCES plugin.cpp LIBRARIES mcdt_track_score_nodes)
