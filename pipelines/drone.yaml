@@ -52,25 +52,17 @@ nodes:
       # the track lives in the bias-corrected frame: project it with the corrected pose
       bias: {from: bias.bias, feedback: true}
 
-  # Step 10 reference: the other robots' measurements alone, fused as the tracker does.
-  # It never sees this robot's own (possibly biased) measurements.
-  - name: ref_tracker
-    plugin: ekf_decel
-    inputs:
-      measurements: {from: rx.out, policy: queue, size: 64}
-
-  # Step 10: self-pose bias from own measurements against ref_tracker: an independent
-  # residual (the fused track holds this robot's own measurements and would see only part
-  # of its bias). What is observed is the offset RELATIVE to the other robots; `track` is
-  # used only until the first reference arrives. No cycle: ref_tracker does not depend on
-  # this node, and its path back through b2w -> bus -> other robot -> rx ends at the
-  # feedback edge b2w.bias.
+  # Step 10: self-pose bias from own measurements against the fused estimate (the
+  # paper's and the reference's choice). spbc can instead take a `reference` track built
+  # from the other robots' measurements only (statistically cleaner), but under the
+  # paper's detector noise that single-view reference is worse in the closed loop: over
+  # 6 seeds the moving-person truth MSE was 4.9 m^2 with it and 2.5 m^2 without
+  # (plugins/bias/spbc/README.md).
   - name: bias
     plugin: spbc
     inputs:
       measurements: b2w.measurements
       track: {from: tracker.track, feedback: true}
-      reference: ref_tracker.track
 
   # Formation: distance, altitude, heading; teammate avoidance.
   - name: controller
