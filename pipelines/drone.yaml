@@ -45,6 +45,10 @@ nodes:
   # Steps 8-9: the next ROI from the prediction.
   - name: roi
     plugin: active_roi
+    # k = 3 (paper Eqs. 1-2), and no taller than 3.33 x the predicted person: below 30 %
+    # of the ROI the detector's chance falls (paper Sec. III-D, "an upper boundary for
+    # desired ROI size").
+    params: {k_sigma: 3.0, max_height_factor: 3.33}
     inputs:
       track: tracker.track
       pose: {from: world/sim.pose, accept: own}

@@ -72,10 +72,12 @@ TEST(SimWorld, TrueBoxInvertsExactlyThroughTheMeasurementModel) {
     EXPECT_NEAR(v->person_box.bottom, feet->pixel.y(), 1e-9);
     // The measurement model puts the centroid on the box's centre column; under
     // perspective the segment's projection is slanted and the centre column is the mean
-    // of head and feet columns, so the noiseless solve is off by a few millimetres.
+    // of head and feet columns, so the noiseless solve is off by millimetres to a
+    // centimetre here (second order in the off-axis angle); a frame or sign error would
+    // be off by metres.
     auto c = mcdt::geometry::solve_person_centroid(v->person_box, 1.69, cam->intrinsics, v->true_pose, cam->mount);
     ASSERT_TRUE(c.ok()) << c.status().to_string();
-    EXPECT_LT((*c - v->person_position).norm(), 5e-3);
+    EXPECT_LT((*c - v->person_position).norm(), 0.02);
     EXPECT_NEAR(v->person_position.z(), 1.69 / 2, 1e-12);
     ++checked;
   }

@@ -38,6 +38,9 @@ NodeDescriptor ActiveRoiNode::describe() {
       .param(dbl("k_sigma", 3.0, 0.0, 20.0, "margin above the head and below the feet, in standard deviations"))
       .param(dbl("aspect", 4.0 / 3.0, 0.1, 10.0, "ROI width : height"))
       .param(dbl("min_height_px", 30.0, 0.0, 1e5, "smallest ROI height, px"))
+      .param(dbl("max_height_factor", 0.0, 0.0, 1e3,
+                 "largest ROI height as a multiple of the predicted person height (0: no bound; the paper's "
+                 "30 % detectability limit gives 3.33)"))
       .param(dbl("lost_timeout_s", 3.0, 0.0, 1e6, "whole image when the track was not updated for this long, s"))
       .param(dbl("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean, m"))
       .param(dbl("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev, m"))
@@ -60,6 +63,7 @@ Status ActiveRoiNode::open(const Params& p, const NodeContext& context) {
   options_.k_sigma = p.get<double>("k_sigma");
   options_.aspect = p.get<double>("aspect");
   options_.min_height_px = p.get<double>("min_height_px");
+  options_.max_height_factor = p.get<double>("max_height_factor");
   options_.height.mean = p.get<double>("person_height_mean");
   options_.height.stddev = p.get<double>("person_height_stddev");
   lead_ = from_millis(p.get<double>("lead_time_ms"));

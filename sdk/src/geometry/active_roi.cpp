@@ -39,8 +39,10 @@ Result<ActiveRoi> compute_active_roi(const CameraIntrinsics& K, const PoseWithCo
                                      const Eigen::Matrix3d& P, const ActiveRoiOptions& o) {
   MCDT_RETURN_IF_ERROR(detail::quick_check_intrinsics(K).with_context("compute_active_roi"));
   if (!std::isfinite(o.k_sigma) || o.k_sigma < 0 || !std::isfinite(o.aspect) ||
-      !(o.aspect > 0) || !std::isfinite(o.min_height_px) || o.min_height_px < 0) {
-    return InvalidArgument("compute_active_roi: need k_sigma >= 0, aspect > 0, min_height_px >= 0");
+      !(o.aspect > 0) || !std::isfinite(o.min_height_px) || o.min_height_px < 0 ||
+      !std::isfinite(o.max_height_factor) || o.max_height_factor < 0) {
+    return InvalidArgument(
+        "compute_active_roi: need k_sigma >= 0, aspect > 0, min_height_px >= 0, max_height_factor >= 0");
   }
   if (!p.allFinite()) {
     return InvalidArgument("compute_active_roi: predicted position has a NaN/inf entry");
@@ -61,7 +63,12 @@ Result<ActiveRoi> compute_active_roi(const CameraIntrinsics& K, const PoseWithCo
   const double top = img->head.mean.y() - o.k_sigma * img->head.sigma_v();
   const double bottom = img->feet.mean.y() + o.k_sigma * img->feet.sigma_v();
   double height = std::max(bottom - top, o.min_height_px);
-  const double vmid = 0.5 * (top + bottom);
+  double vmid = 0.5 * (top + bottom);
+  const double person_px = img->feet.mean.y() - img->head.mean.y();
+  if (o.max_height_factor > 0 && person_px > 0 && height > o.max_height_factor * person_px) {
+    height = std::max(o.max_height_factor * person_px, o.min_height_px);
+    vmid = 0.5 * (img->head.mean.y() + img->feet.mean.y());
+  }
   double width = o.aspect * height;
   double x = img->center.mean.x() - 0.5 * width;
   double y = vmid - 0.5 * height;

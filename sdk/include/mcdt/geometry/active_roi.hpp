@@ -38,6 +38,13 @@ struct ActiveRoiOptions {
   double k_sigma = 3.0;         ///< paper: 3 (the reference launch effectively used 1)
   double aspect = 4.0 / 3.0;    ///< width : height (majority of the training images)
   double min_height_px = 30.0;  ///< 10 % of the 300 px detector input
+  /// Upper bound on the ROI height as a multiple of the predicted person height in the
+  /// image (0: none, the paper's Eqs. 1-2 as written). The paper notes that the
+  /// detection chance falls below 30 % relative height, "thus forming an upper boundary
+  /// for desired ROI size": 1 / 0.3 = 3.33 keeps a correctly predicted person detectable
+  /// when the track is uncertain, at the cost of the k-sigma coverage. A capped ROI is
+  /// centred on the predicted person.
+  double max_height_factor = 0.0;
   PersonHeightPrior height;
   /// How head/centre/feet are back-projected (first order as in the paper).
   Propagation propagation = Propagation::kFirstOrder;
