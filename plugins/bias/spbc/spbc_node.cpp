@@ -15,9 +15,6 @@ namespace mcdt::nodes {
 
 namespace {
 
-ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
-}
 ParamSpec list3(std::string name, std::vector<double> def, double lo, std::string doc) {
   return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), lo, 1e6, {}, 3, std::move(doc)};
 }
@@ -38,10 +35,10 @@ NodeDescriptor SpbcNode::describe() {
                              "a track built WITHOUT this robot's measurements (latest), e.g. a tracker fed by "
                              "the others' measurements only: an independent residual")
       .output<BiasEstimate>("bias", "position offset o and covariance; corrected = reported - o")
-      .param(dbl("decay_time_s", 30.0, 0.1, 1e9, "the offset decays to 10 % in this time without updates, s"))
+      .param(param_double("decay_time_s", 30.0, 0.1, 1e9, "the offset decays to 10 % in this time without updates, s"))
       .param(list3("process_noise", {0.02, 0.02, 0.02}, 0.0, "offset variance added per second (x, y, z), m^2/s"))
       .param(list3("initial_variance", {1.0, 1.0, 3.0}, 1e-9, "initial offset variances (x, y, z), m^2"))
-      .param(dbl("gate_probability", 0.99, 0.5, 0.999999,
+      .param(param_double("gate_probability", 0.99, 0.5, 0.999999,
                  "chi-square(3) gate on the offset innovation; outside it the measurement is not used"))
       .param(ParamSpec{"residual", ParamType::kString, std::string("auto"), {}, {},
                        {"auto", "reference", "track"}, {},
@@ -49,7 +46,7 @@ NodeDescriptor SpbcNode::describe() {
                        "track until then), reference only, or track only"})
       .param(ParamSpec{"measurements_corrected", ParamType::kBool, true, {}, {}, {}, {},
                        "box_to_world already removed this node's last published offset (its bias input is wired)"})
-      .param(dbl("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the model predicting the track to z's time, s"))
+      .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the model predicting the track to z's time, s"))
       .param(list3("velocity_noise", {0.5, 0.5, 0.1}, 0.0, "velocity noise of that model, m^2/s^3"));
 }
 

@@ -9,9 +9,6 @@
 namespace mcdt::control {
 
 namespace {
-ParamSpec number(const char* name, double def, double lo, double hi, const char* doc) {
-  return ParamSpec{name, ParamType::kDouble, def, lo, hi, {}, {}, doc};
-}
 Eigen::Vector3d saturate(const Eigen::Vector3d& v, double max_norm) {
   const double n = v.norm();
   return n > max_norm ? Eigen::Vector3d(v * (max_norm / n)) : v;
@@ -25,16 +22,16 @@ NodeDescriptor FormationNode::describe() {
       .input<PoseWithCovariance>("pose", "own self-pose")
       .optional_input<PoseWithCovariance>("teammates", "other robots' self-poses, by stamp.robot_id")
       .output<ControlCommand>("command", "world velocity and yaw rate, stamped with this robot's id")
-      .param(number("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
-      .param(number("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
-      .param(number("gain", 0.5, 0.0, 10.0, "proportional gain position error -> velocity, 1/s"))
-      .param(number("max_speed", 2.0, 0.0, 30.0, "velocity command limit, m/s"))
-      .param(number("yaw_gain", 1.5, 0.0, 20.0, "yaw error -> yaw rate, 1/s"))
-      .param(number("max_yaw_rate", 1.0, 0.0, 10.0, "yaw-rate limit, rad/s"))
-      .param(number("max_follow_std", 2.0, 0.0, 1e3, "follow only while the horizontal position stddev is below, m"))
-      .param(number("avoid_radius", 4.0, 0.0, 100.0, "teammates closer than this repel, m"))
-      .param(number("avoid_gain", 1.0, 0.0, 100.0, "repulsion per metre of intrusion, m/s per m"))
-      .param(number("avoid_max", 1.5, 0.0, 30.0, "repulsion limit, m/s"));
+      .param(param_double("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
+      .param(param_double("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
+      .param(param_double("gain", 0.5, 0.0, 10.0, "proportional gain position error -> velocity, 1/s"))
+      .param(param_double("max_speed", 2.0, 0.0, 30.0, "velocity command limit, m/s"))
+      .param(param_double("yaw_gain", 1.5, 0.0, 20.0, "yaw error -> yaw rate, 1/s"))
+      .param(param_double("max_yaw_rate", 1.0, 0.0, 10.0, "yaw-rate limit, rad/s"))
+      .param(param_double("max_follow_std", 2.0, 0.0, 1e3, "follow only while the horizontal position stddev is below, m"))
+      .param(param_double("avoid_radius", 4.0, 0.0, 100.0, "teammates closer than this repel, m"))
+      .param(param_double("avoid_gain", 1.0, 0.0, 100.0, "repulsion per metre of intrusion, m/s per m"))
+      .param(param_double("avoid_max", 1.5, 0.0, 30.0, "repulsion limit, m/s"));
 }
 
 Status FormationNode::open(const Params& p, const NodeContext& context) {

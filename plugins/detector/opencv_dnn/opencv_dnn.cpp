@@ -10,9 +10,6 @@
 namespace mcdt::vision {
 
 namespace {
-ParamSpec str(const char* name, const char* def, std::vector<std::string> choices, const char* doc) {
-  return ParamSpec{name, ParamType::kString, std::string(def), {}, {}, std::move(choices), {}, doc};
-}
 
 std::string lower_ext(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
@@ -39,12 +36,12 @@ std::vector<ParamSpec> OpenCvDnn::params() {
   return {
       ParamSpec{"model", ParamType::kString, std::nullopt, {}, {}, {}, {},
                 "model weights (required): .caffemodel, .onnx, or any file cv::dnn::readNet reads"},
-      str("config", "", {}, "network description: Caffe .prototxt (empty for ONNX)"),
-      str("decoder", "auto", {"auto", "ssd", "yolov5", "yolov8"},
+      param_string("config", "", {}, "network description: Caffe .prototxt (empty for ONNX)"),
+      param_string("decoder", "auto", {"auto", "ssd", "yolov5", "yolov8"},
           "output layout: ssd [1,1,N,7], yolov5 [1,N,5+C], yolov8 [1,4+C,N]; auto picks by shape"),
       ParamSpec{"input_width", ParamType::kInt, std::int64_t{300}, 16.0, 4096.0, {}, {}, "network input width, px"},
       ParamSpec{"input_height", ParamType::kInt, std::int64_t{300}, 16.0, 4096.0, {}, {}, "network input height, px"},
-      str("fit", "stretch", {"stretch", "letterbox"},
+      param_string("fit", "stretch", {"stretch", "letterbox"},
           "ROI -> input: stretch (SSD, as trained) or letterbox (YOLO, aspect kept, padded with 114)"),
       ParamSpec{"mean", ParamType::kDoubleList, std::vector<double>{104.0, 117.0, 123.0}, -1e4, 1e4, {}, 3u,
                 "per-channel mean subtracted, in the blob's channel order (paper SSD: 104, 117, 123 BGR)"},
@@ -60,9 +57,9 @@ std::vector<ParamSpec> OpenCvDnn::params() {
                 "YOLO boxes are in [0, 1] rather than input pixels"},
       ParamSpec{"output_class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
                 "write this class id on every box (-1: keep the model's)"},
-      str("backend", "default", {"default", "opencv", "cuda"},
+      param_string("backend", "default", {"default", "opencv", "cuda"},
           "cv::dnn backend; cuda falls back to opencv (with a warning) where OpenCV has no CUDA"),
-      str("target", "cpu", {"cpu", "cuda", "cuda_fp16", "opencl"}, "cv::dnn target"),
+      param_string("target", "cpu", {"cpu", "cuda", "cuda_fp16", "opencl"}, "cv::dnn target"),
   };
 }
 

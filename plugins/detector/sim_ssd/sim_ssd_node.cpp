@@ -10,12 +10,6 @@
 
 namespace mcdt::sim {
 
-namespace {
-ParamSpec number(const char* name, double def, double lo, double hi, const char* doc) {
-  return ParamSpec{name, ParamType::kDouble, def, lo, hi, {}, {}, doc};
-}
-}  // namespace
-
 NodeDescriptor SimSsdNode::describe() {
   return NodeDescriptor("sim_ssd", NodeKind::kDetector,
                         "Simulated SSD300 person detector: ground-truth box, ROI-relative edge noise, "
@@ -23,17 +17,17 @@ NodeDescriptor SimSsdNode::describe() {
       .input<SimulatedView>("view", "what the camera sees (true person box)")
       .optional_input<RegionOfInterest>("roi", "where to look; the whole image when absent")
       .output<Detections>("detections", "boxes in full-image pixels, with the ROI used")
-      .param(number("rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance / ROI height^2 (paper Table I)"))
-      .param(number("rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance / ROI height^2"))
-      .param(number("rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance / ROI width^2"))
-      .param(number("rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance / ROI width^2"))
-      .param(number("zero_chance_below", 0.10, 0.0, 1.0, "relative height with no detection (paper: 10 %)"))
-      .param(number("full_chance_above", 0.30, 0.0, 1.0, "relative height from which the chance is maximal (paper: 30 %)"))
-      .param(number("max_detection_chance", 0.95, 0.0, 1.0,
+      .param(param_double("rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance / ROI height^2 (paper Table I)"))
+      .param(param_double("rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance / ROI height^2"))
+      .param(param_double("rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance / ROI width^2"))
+      .param(param_double("rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance / ROI width^2"))
+      .param(param_double("zero_chance_below", 0.10, 0.0, 1.0, "relative height with no detection (paper: 10 %)"))
+      .param(param_double("full_chance_above", 0.30, 0.0, 1.0, "relative height from which the chance is maximal (paper: 30 %)"))
+      .param(param_double("max_detection_chance", 0.95, 0.0, 1.0,
                     "chance above full_chance_above (assumption: the paper gives no figure)"))
-      .param(number("min_visible_fraction", 0.3, 0.0, 1.0,
+      .param(param_double("min_visible_fraction", 0.3, 0.0, 1.0,
                     "a person cut by the ROI to less than this fraction of its height is not detected"))
-      .param(number("false_positive_rate", 0.02, 0.0, 10.0, "mean false boxes per frame (assumption)"));
+      .param(param_double("false_positive_rate", 0.02, 0.0, 10.0, "mean false boxes per frame (assumption)"));
 }
 
 Status SimSsdNode::open(const Params& p, const NodeContext&) {

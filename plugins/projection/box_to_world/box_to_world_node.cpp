@@ -11,14 +11,6 @@
 
 namespace mcdt::nodes {
 
-namespace {
-
-ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
-}
-
-}  // namespace
-
 NodeDescriptor BoxToWorldNode::describe() {
   return NodeDescriptor("box_to_world", NodeKind::kProjection,
                         "Person boxes -> world measurements z with covariance Q (one per box), "
@@ -31,23 +23,23 @@ NodeDescriptor BoxToWorldNode::describe() {
       .optional_input<BiasEstimate>(
           "bias", "self-position offset to remove before projecting (latest; feedback edge from spbc)")
       .output<WorldMeasurements>("measurements", "one world measurement per accepted box, stamp of the detections")
-      .param(dbl("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean mu_H, m"))
-      .param(dbl("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev sigma_H, m"))
-      .param(dbl("edge_rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance relative to the ROI height^2 (paper Table I)"))
-      .param(dbl("edge_rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance relative to the ROI height^2"))
-      .param(dbl("edge_rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance relative to the ROI width^2"))
-      .param(dbl("edge_rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance relative to the ROI width^2"))
-      .param(dbl("truncation_tolerance_px", 1.0, 0.0, 100.0,
+      .param(param_double("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean mu_H, m"))
+      .param(param_double("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev sigma_H, m"))
+      .param(param_double("edge_rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance relative to the ROI height^2 (paper Table I)"))
+      .param(param_double("edge_rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance relative to the ROI height^2"))
+      .param(param_double("edge_rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance relative to the ROI width^2"))
+      .param(param_double("edge_rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance relative to the ROI width^2"))
+      .param(param_double("truncation_tolerance_px", 1.0, 0.0, 100.0,
                  "an edge this close to the ROI border is truncated: variance (ROI side)^2/4, px"))
       .param(ParamSpec{"propagation", ParamType::kString, std::string("unscented"), {}, {},
                        {"unscented", "first_order"}, {}, "covariance propagation through the solve"})
       .param(ParamSpec{"mean", ParamType::kString, std::string("propagated"), {}, {},
                        {"propagated", "point", "debiased"}, {},
                        "reported z: propagated (E[P]), point (solve at nominal inputs) or debiased"})
-      .param(dbl("min_score", 0.0, 0.0, 1.0, "boxes with a lower detector score are skipped"))
+      .param(param_double("min_score", 0.0, 0.0, 1.0, "boxes with a lower detector score are skipped"))
       .param(ParamSpec{"class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
                        "only boxes of this class id are used (-1: any)"})
-      .param(dbl("max_pose_gap_ms", 100.0, 0.0, 1e6,
+      .param(param_double("max_pose_gap_ms", 100.0, 0.0, 1e6,
                  "a frame is projected only with a pose within this time of its capture time, ms"));
 }
 

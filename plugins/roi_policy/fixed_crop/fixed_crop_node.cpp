@@ -12,9 +12,6 @@ namespace mcdt::nodes {
 
 namespace {
 
-ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
-}
 
 /// [lo, lo + len) moved inside [0, size]; cut to [0, size] when longer.
 void place(double& lo, double& len, double size) {
@@ -36,10 +33,10 @@ NodeDescriptor FixedCropNode::describe() {
       .input<CameraInfo>("camera", "image size (latest)")
       .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
       .output<RegionOfInterest>("roi", "the crop, origin kFixed")
-      .param(dbl("center_u", 0.5, 0.0, 1.0, "crop centre column as a fraction of the image width"))
-      .param(dbl("center_v", 0.5, 0.0, 1.0, "crop centre row as a fraction of the image height"))
-      .param(dbl("height_fraction", 1.0, 0.01, 1.0, "crop height as a fraction of the image height"))
-      .param(dbl("aspect", 4.0 / 3.0, 0.1, 10.0, "crop width : height"));
+      .param(param_double("center_u", 0.5, 0.0, 1.0, "crop centre column as a fraction of the image width"))
+      .param(param_double("center_v", 0.5, 0.0, 1.0, "crop centre row as a fraction of the image height"))
+      .param(param_double("height_fraction", 1.0, 0.01, 1.0, "crop height as a fraction of the image height"))
+      .param(param_double("aspect", 4.0 / 3.0, 0.1, 10.0, "crop width : height"));
 }
 
 Status FixedCropNode::open(const Params& p, const NodeContext&) {

@@ -13,12 +13,6 @@ namespace mcdt::sim {
 
 namespace {
 
-ParamSpec number(const char* name, double def, double lo, double hi, const char* doc) {
-  return ParamSpec{name, ParamType::kDouble, def, lo, hi, {}, {}, doc};
-}
-ParamSpec triple(const char* name, std::vector<double> def, double lo, double hi, const char* doc) {
-  return ParamSpec{name, ParamType::kDoubleList, def, lo, hi, {}, std::size_t{3}, doc};
-}
 Eigen::Vector3d vec3(const Params& p, const char* name) {
   const auto& v = p.get<std::vector<double>>(name);
   return {v[0], v[1], v[2]};
@@ -37,35 +31,35 @@ NodeDescriptor SimWorldNode::describe() {
       .output<GroundTruth>("truth", "per tick: the person and every robot's true pose and bias")
       .param({"scenario", ParamType::kString, std::string("stationary"), {}, {},
               {"stationary", "square", "random_walk"}, {}, "how the person moves"})
-      .param(number("person_speed", 1.0, 0.0, 5.0, "walking speed, m/s (square, random_walk)"))
-      .param(number("square_side", 3.0, 0.1, 100.0, "side of the north-aligned square, m"))
-      .param(number("turn_interval", 4.0, 0.1, 600.0, "random walk: mean time between turns, s"))
-      .param(number("person_height_mean", 1.69, 0.5, 2.5, "mean of the height prior the person is drawn from, m"))
-      .param(number("person_height_std", 0.10, 0.0, 0.5, "stddev of that prior, m"))
-      .param(number("person_width", 0.45, 0.1, 1.5, "shoulder width used for the box width, m"))
+      .param(param_double("person_speed", 1.0, 0.0, 5.0, "walking speed, m/s (square, random_walk)"))
+      .param(param_double("square_side", 3.0, 0.1, 100.0, "side of the north-aligned square, m"))
+      .param(param_double("turn_interval", 4.0, 0.1, 600.0, "random walk: mean time between turns, s"))
+      .param(param_double("person_height_mean", 1.69, 0.5, 2.5, "mean of the height prior the person is drawn from, m"))
+      .param(param_double("person_height_std", 0.10, 0.0, 0.5, "stddev of that prior, m"))
+      .param(param_double("person_width", 0.45, 0.1, 1.5, "shoulder width used for the box width, m"))
       .param({"robot_ids", ParamType::kDoubleList, std::vector<double>{1, 2}, 1.0, 1e6, {}, {},
               "ids of the simulated robots (match the fleet's robot ids)"})
-      .param(number("formation_distance", 8.0, 1.0, 200.0, "initial horizontal distance to the person, m"))
-      .param(number("formation_altitude", 8.0, 1.0, 200.0, "initial altitude, m"))
-      .param(number("start_bearing_deg", 180.0, -360.0, 360.0, "bearing of the first robot from the person, deg (0 = east)"))
-      .param(number("start_spacing_deg", 90.0, 0.0, 360.0, "bearing between consecutive robots, deg"))
-      .param(number("image_width", 2040, 16, 20000, "camera width, px"))
-      .param(number("image_height", 1086, 16, 20000, "camera height, px"))
-      .param(number("fx", 1470.33, 1.0, 1e5, "focal length x, px"))
-      .param(number("fy", 1470.33, 1.0, 1e5, "focal length y, px"))
-      .param(number("cx", 1020.5, 0.0, 20000, "principal point x, px"))
-      .param(number("cy", 543.5, 0.0, 20000, "principal point y, px"))
+      .param(param_double("formation_distance", 8.0, 1.0, 200.0, "initial horizontal distance to the person, m"))
+      .param(param_double("formation_altitude", 8.0, 1.0, 200.0, "initial altitude, m"))
+      .param(param_double("start_bearing_deg", 180.0, -360.0, 360.0, "bearing of the first robot from the person, deg (0 = east)"))
+      .param(param_double("start_spacing_deg", 90.0, 0.0, 360.0, "bearing between consecutive robots, deg"))
+      .param(param_double("image_width", 2040, 16, 20000, "camera width, px"))
+      .param(param_double("image_height", 1086, 16, 20000, "camera height, px"))
+      .param(param_double("fx", 1470.33, 1.0, 1e5, "focal length x, px"))
+      .param(param_double("fy", 1470.33, 1.0, 1e5, "focal length y, px"))
+      .param(param_double("cx", 1020.5, 0.0, 20000, "principal point x, px"))
+      .param(param_double("cy", 543.5, 0.0, 20000, "principal point y, px"))
       .param({"distortion", ParamType::kDoubleList, std::vector<double>{0, 0, 0, 0, 0}, -10.0, 10.0, {},
               std::size_t{5}, "OpenCV k1, k2, p1, p2, k3"})
-      .param(number("mount_pitch_deg", 45.0, 0.0, 90.0, "camera pitched down from the body's forward axis, deg"))
-      .param(triple("mount_offset", {0.18, 0.0, -0.07}, -5.0, 5.0, "camera centre in the body (FLU), m"))
-      .param(number("velocity_time_constant", 0.5, 0.01, 10.0, "flight: velocity loop lag, s"))
-      .param(number("max_speed", 3.0, 0.1, 30.0, "flight: speed limit per axis, m/s"))
-      .param(number("max_yaw_rate", 1.0, 0.01, 10.0, "flight: yaw-rate limit, rad/s"))
-      .param(triple("bias_initial_variance", {0.5, 0.5, 1.0}, 0.0, 100.0, "initial self-position bias variance, m^2"))
-      .param(triple("bias_walk_variance", {0.002, 0.002, 0.002}, 0.0, 10.0, "bias random walk, m^2/s"))
-      .param(triple("position_variance", {0.06, 0.06, 0.01}, 0.0, 100.0, "self-position noise, reported and drawn, m^2"))
-      .param(triple("attitude_variance", {1e-4, 1e-4, 1e-4}, 0.0, 1.0, "attitude noise, reported and drawn, rad^2"))
+      .param(param_double("mount_pitch_deg", 45.0, 0.0, 90.0, "camera pitched down from the body's forward axis, deg"))
+      .param(param_list("mount_offset", {0.18, 0.0, -0.07}, -5.0, 5.0, "camera centre in the body (FLU), m"))
+      .param(param_double("velocity_time_constant", 0.5, 0.01, 10.0, "flight: velocity loop lag, s"))
+      .param(param_double("max_speed", 3.0, 0.1, 30.0, "flight: speed limit per axis, m/s"))
+      .param(param_double("max_yaw_rate", 1.0, 0.01, 10.0, "flight: yaw-rate limit, rad/s"))
+      .param(param_list("bias_initial_variance", {0.5, 0.5, 1.0}, 0.0, 100.0, "initial self-position bias variance, m^2"))
+      .param(param_list("bias_walk_variance", {0.002, 0.002, 0.002}, 0.0, 10.0, "bias random walk, m^2/s"))
+      .param(param_list("position_variance", {0.06, 0.06, 0.01}, 0.0, 100.0, "self-position noise, reported and drawn, m^2"))
+      .param(param_list("attitude_variance", {1e-4, 1e-4, 1e-4}, 0.0, 1.0, "attitude noise, reported and drawn, rad^2"))
       .param({"record_flight", ParamType::kString, std::string(), {}, {}, {}, {},
               "write every robot's true pose per tick to this CSV at the end (empty: no)"})
       .param({"replay_flight", ParamType::kString, std::string(), {}, {}, {}, {},

@@ -19,16 +19,6 @@ using estimation::PositionMeasurement;
 
 namespace {
 
-ParamSpec dbl(std::string name, double def, double lo, double hi, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kDouble, def, lo, hi, {}, {}, std::move(doc)};
-}
-ParamSpec integer(std::string name, std::int64_t def, double lo, double hi, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kInt, def, lo, hi, {}, {}, std::move(doc)};
-}
-ParamSpec list(std::string name, std::vector<double> def, double lo, double hi, std::string doc) {
-  const std::size_t n = def.size();
-  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), lo, hi, {}, n, std::move(doc)};
-}
 
 /// The smallest "symmetric" upper bound of two covariances D (positive definite) and A:
 /// S = D^1/2 V max(L, 1) V^T D^1/2 with D^-1/2 A D^-1/2 = V L V^T; S >= D and S >= A.
@@ -57,20 +47,20 @@ NodeDescriptor EkfDecelNode::describe() {
       .input<WorldMeasurements>("measurements",
                                 "world measurements from this and other robots (use policy: queue)")
       .output<Track>("track", "the fused track after every processed message")
-      .param(dbl("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v: velocity decays to 10 % in this time, s"))
-      .param(list("velocity_noise", {0.5, 0.5, 0.1}, 0.0, 1e6, "velocity variance added per second (x, y, z), m^2/s^3"))
-      .param(list("position_noise", {0.0, 0.0, 0.0}, 0.0, 1e6, "extra position random walk (x, y, z), m^2/s"))
-      .param(list("initial_variance", {100, 100, 10, 1, 1, 0.5}, 1e-9, 1e9,
+      .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v: velocity decays to 10 % in this time, s"))
+      .param(param_list("velocity_noise", {0.5, 0.5, 0.1}, 0.0, 1e6, "velocity variance added per second (x, y, z), m^2/s^3"))
+      .param(param_list("position_noise", {0.0, 0.0, 0.0}, 0.0, 1e6, "extra position random walk (x, y, z), m^2/s"))
+      .param(param_list("initial_variance", {100, 100, 10, 1, 1, 0.5}, 1e-9, 1e9,
                   "initial covariance diagonal [x, y, z, vx, vy, vz], m^2 and (m/s)^2"))
-      .param(dbl("init_inflation", 4.0, 1.0, 1e6,
+      .param(param_double("init_inflation", 4.0, 1.0, 1e6,
                  "a new track's position covariance bounds init_inflation * Q of its first measurement"))
-      .param(integer("cache_size", 30, 1, 10000, "out-of-sequence cache length, measurements"))
-      .param(dbl("gate_probability", 0.99, 0.5, 0.999999, "chi-square(3) gate: a true measurement passes with this probability"))
-      .param(integer("confirm_count", 2, 0, 1000, "gated updates before the track is reported initialized"))
-      .param(dbl("reset_gap_s", 10.0, 0.01, 1e9, "a message this much newer than the track restarts it, s"))
-      .param(dbl("backward_jump_s", 1.0, 0.0, 1e9,
+      .param(param_int("cache_size", 30, 1, 10000, "out-of-sequence cache length, measurements"))
+      .param(param_double("gate_probability", 0.99, 0.5, 0.999999, "chi-square(3) gate: a true measurement passes with this probability"))
+      .param(param_int("confirm_count", 2, 0, 1000, "gated updates before the track is reported initialized"))
+      .param(param_double("reset_gap_s", 10.0, 0.01, 1e9, "a message this much newer than the track restarts it, s"))
+      .param(param_double("backward_jump_s", 1.0, 0.0, 1e9,
                  "a message older than the cache by more than this (a clock jump) restarts the track, s"))
-      .param(integer("reinit_after_rejections", 5, 0, 100000,
+      .param(param_int("reinit_after_rejections", 5, 0, 100000,
                      "restart from the newest after this many consecutive gated-out measurements (0: never)"));
 }
 

@@ -39,6 +39,30 @@ struct ParamSpec {
   std::string doc;                          ///< one sentence, with the unit
 };
 
+/// Shorthands for declaring parameters in NodeDescriptor::param():
+///
+///   .param(mcdt::param_double("gain", 1.0, -1e6, 1e6, "multiplier (unitless)"))
+///   .param(mcdt::param_string("mode", "fast", {"fast", "exact"}, "which solver"))
+///   .param(mcdt::param_list("offset", {0.18, 0, -0.07}, -5, 5, "camera in the body, m"))  // length fixed
+inline ParamSpec param_double(std::string name, double def, double min, double max, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kDouble, def, min, max, {}, {}, std::move(doc)};
+}
+inline ParamSpec param_int(std::string name, std::int64_t def, double min, double max, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kInt, def, min, max, {}, {}, std::move(doc)};
+}
+inline ParamSpec param_bool(std::string name, bool def, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kBool, def, {}, {}, {}, {}, std::move(doc)};
+}
+/// `choices` empty: any string.
+inline ParamSpec param_string(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
+  return ParamSpec{std::move(name), ParamType::kString, std::move(def), {}, {}, std::move(choices), {}, std::move(doc)};
+}
+/// A list of numbers whose length is that of the default.
+inline ParamSpec param_list(std::string name, std::vector<double> def, double min, double max, std::string doc) {
+  const std::size_t n = def.size();
+  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), min, max, {}, n, std::move(doc)};
+}
+
 /// Checks `value` against `spec` (type, range, choices, list size). An int given for a
 /// double is accepted and widened. Returns the normalised value or a message that says
 /// what was expected ("expected a number in [0, 1], got 3").
