@@ -39,6 +39,8 @@ nodes:
   # capture-time order (late ones re-filtered).
   - name: tracker
     plugin: ekf_decel
+    # covariances evaluated at the predicted depth: no bias toward the cameras
+    params: {depth_rescale: true}
     inputs:
       measurements: {from: [b2w.measurements, rx.out], policy: queue, size: 64}
 

@@ -212,5 +212,43 @@ TEST(EkfDecel, InvalidMeasurementsAreCountedAndNeverFused) {
   (void)before;
 }
 
+
+// Depth-dependent covariances bias the fused estimate toward the camera; depth_rescale
+// (covariance evaluated at the predicted depth) removes most of it.
+TEST(EkfDecelDepth, RescaleRemovesTheBiasTowardTheCamera) {
+  auto depth_bias = [](bool rescale) {
+    double sum = 0;
+    const int seeds = 20;
+    for (int seed = 0; seed < seeds; ++seed) {
+      std::mt19937_64 rng(1000 + seed);
+      std::normal_distribution<double> n(0.0, 1.0);
+      NodeRunner r = open_tracker({{"depth_rescale", rescale}, {"velocity_noise", std::vector<double>{0.01, 0.01, 0.01}}});
+      const Eigen::Vector3d cam(-10, 0, 0), P(0, 0, 0.845);
+      const Eigen::Vector3d ray = (P - cam).normalized();
+      for (int k = 0; k < 200; ++k) {
+        // Depth measured with 20 % relative noise; covariance from the measured depth, as
+        // a box-height depth would have; 0.1 m across the ray.
+        const double d = (P - cam).norm() * (1 + 0.2 * n(rng));
+        const Eigen::Vector3d z = cam + d * ray + Eigen::Vector3d(0, 0.1 * n(rng), 0.1 * n(rng));
+        Eigen::Matrix3d Q = 0.01 * Eigen::Matrix3d::Identity() + (0.2 * d) * (0.2 * d) * ray * ray.transpose();
+        Msg m;
+        m.capture = from_seconds(0.257 * k);
+        m.robot = 1;
+        m.wm.robot_id = 1;
+        m.wm.robot_pose.pose.position = cam;
+        m.wm.measurements.push_back({z, Q, 0.9f});
+        send(r, m, std::uint64_t(k));
+      }
+      const Track* t = r.last<Track>("track");
+      EXPECT_NE(t, nullptr);
+      if (t) sum += (t->state.head<3>() - P).dot(ray);
+    }
+    return sum / seeds;
+  };
+  const double plain = depth_bias(false), rescaled = depth_bias(true);
+  std::printf("mean depth error: %.3f m without, %.3f m with depth_rescale\n", plain, rescaled);
+  EXPECT_LT(plain, -0.3);                          // biased toward the camera
+  EXPECT_LT(std::abs(rescaled), std::abs(plain) / 3);
+}
 }  // namespace
 }  // namespace mcdt::simtest

@@ -57,6 +57,9 @@ NodeDescriptor EkfDecelNode::describe() {
       .param(param_int("cache_size", 30, 1, 10000, "out-of-sequence cache length, measurements"))
       .param(param_double("gate_probability", 0.99, 0.5, 0.999999, "chi-square(3) gate: a true measurement passes with this probability"))
       .param(param_int("confirm_count", 2, 0, 1000, "gated updates before the track is reported initialized"))
+      .param(param_bool("depth_rescale", false,
+                        "scale each measurement's covariance to the predicted depth (removes the bias toward the "
+                        "camera of depth-dependent weights; makes late-measurement re-filtering approximate)"))
       .param(param_double("reset_gap_s", 10.0, 0.01, 1e9, "a message this much newer than the track restarts it, s"))
       .param(param_double("backward_jump_s", 1.0, 0.0, 1e9,
                  "a message older than the cache by more than this (a clock jump) restarts the track, s"))
@@ -85,6 +88,7 @@ Status EkfDecelNode::open(const Params& p, const NodeContext& context) {
   }
   init_inflation_ = p.get<double>("init_inflation");
   confirm_count_ = std::size_t(p.get<std::int64_t>("confirm_count"));
+  depth_rescale_ = p.get<bool>("depth_rescale");
   reset_gap_ = p.get<double>("reset_gap_s");
   backward_jump_ = p.get<double>("backward_jump_s");
   reinit_after_ = std::size_t(p.get<std::int64_t>("reinit_after_rejections"));
@@ -239,7 +243,16 @@ Status EkfDecelNode::process(ProcessContext& ctx) {
         }
       }
       stats_.nn_discarded += cands.size() - 1;
-      const PositionMeasurement& m = cands[best];
+      PositionMeasurement m = cands[best];
+      if (depth_rescale_ && wm->robot_pose.pose.position.allFinite()) {
+        // A converted measurement's covariance grows with its own measured depth, so an
+        // EKF weights the boxes that came out too near more: a bias toward the camera.
+        // Evaluated at the predicted depth instead, the weight no longer depends on the
+        // measurement's own error (docs/math.md).
+        const Eigen::Vector3d cam = wm->robot_pose.pose.position;
+        const double d_meas = (m.z - cam).norm(), d_pred = (ref.mean.head<3>() - cam).norm();
+        if (d_meas > 1e-3 && d_pred > 1e-3) m.R *= std::clamp((d_pred * d_pred) / (d_meas * d_meas), 0.25, 4.0);
+      }
       if (m.time < base_time_) {
         if (filter_->latest().time - m.time > backward_jump_) {
           ++stats_.resets_backward;

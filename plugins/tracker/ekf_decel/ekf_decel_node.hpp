@@ -93,6 +93,7 @@ class EkfDecelNode : public Node {
   estimation::OosFilterOptions filter_options_;
   double init_inflation_ = 4.0;
   std::size_t confirm_count_ = 2;
+  bool depth_rescale_ = false;
   double reset_gap_ = 10.0, backward_jump_ = 1.0;
   std::size_t reinit_after_ = 5;
 
