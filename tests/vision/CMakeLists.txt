@@ -60,3 +60,8 @@ mcdt_add_gtest(vision_video_hog_test SOURCES hog_people_test.cpp video_source_te
   LIBRARIES mcdt_hog_people_nodes mcdt_video_nodes)
 target_compile_definitions(vision_video_hog_test PRIVATE MCDT_VTEST_AVI="${_vtest}")
 add_dependencies(vision_video_hog_test mcdt_vision_vtest)
+
+# The scene renderer (sdk/include/mcdt/vision/render.hpp) and hog_people on rendered frames.
+mcdt_add_gtest(vision_render_test SOURCES render_test.cpp LIBRARIES mcdt_hog_people_nodes mcdt_sim_camera_nodes)
+target_compile_definitions(vision_render_test PRIVATE MCDT_VTEST_AVI="${_vtest}")
+add_dependencies(vision_render_test mcdt_vision_vtest)
