@@ -1,0 +1,106 @@
+# One drone's pipeline on rendered pixels: drone.yaml with the simulated SSD replaced by
+# a rendered camera (sim_camera: ground, sky, a vtest.avi pedestrian at the true person's
+# place) and OpenCV's HOG people detector (hog_people) on the active ROI.
+#
+#   camera (sim_camera) ──> detector (hog_people) ──> b2w ──> tracker ──> roi ──(fb)──> detector
+#
+# Used by two_drones_moving_hog.yaml. Notes:
+#   - input_height 640 (not hog_people's default 256): the track starts from whole-frame
+#     searches, and with 256 px the whole 2040x1086 frame keeps only persons taller than
+#     38 % of it (~410 px, nearer than ~6 m): the fleet never initialises (measured: NND
+#     4-14 %, RMS 4-7 m). With 640 px persons from 15 % of the frame height (~163 px,
+#     about 8 m with this camera) are found on the whole frame, and the active ROI keeps
+#     the person at 32-42 % of its height = 205-270 px.
+#   - service_time_ms 220: HOG's measured CPU cost per frame at input height 640 on the
+#     active ROI (whole frame: ~300 ms; docs/results-vision.md), fixed so deterministic
+#     runs are reproducible; in realtime mode (`--mode realtime`) delete it to leave the
+#     node's real cost.
+#   - the camera renders at 10 Hz per robot (max_rate_hz; a 2040x1086 frame costs
+#     ~50-100 ms on 2 cores), the world still ticks at 40 Hz.
+#   - box_to_world's edge-noise model is the paper's SSD300 one (Table I); HOG's boxes
+#     (64x128 windows tightened to 96 px, a 1.05 pyramid, 8 px stride) err differently,
+#     so the measurement covariances are not HOG's.
+#   - the camera info b2w and roi use is the one the frames were rendered with
+#     (camera.camera_out), so `scale` on the camera stays consistent.
+pipeline: drone_hog
+nodes:
+  # Step 0: the rendered camera frame of this robot.
+  - name: camera
+    plugin: sim_camera
+    params: {seed: 1, sprite: auto, max_rate_hz: 10}
+    inputs:
+      view: {from: world/sim.view, accept: own}
+      camera: {from: world/sim.camera, accept: own}
+
+  # Step 1: HOG looks at the ROI chosen last step.
+  - name: detector
+    plugin: hog_people
+    service_time_ms: 220
+    params: {input_height: 640}
+    inputs:
+      image: camera.image
+      roi: {from: roi.roi, feedback: true, max_staleness_ms: 2000}
+
+  # Step 1b: boxes -> world measurements with covariance, self-pose bias removed.
+  - name: b2w
+    plugin: box_to_world
+    inputs:
+      detections: detector.detections
+      # every pose enters a short history: a frame is projected with the pose at its
+      # capture time, 257 ms before its detections are published
+      pose: {from: world/sim.pose, accept: own, policy: queue, size: 64}
+      camera: camera.camera_out
+      bias: {from: bias.bias, feedback: true}
+
+  # Steps 2-3: the other robots' measurements, through this robot's own link.
+  - name: rx
+    plugin: measurement_link
+    params: {latency_ms: 20, jitter_ms: 10, loss: 0.0}
+    inputs:
+      in: {from: world/bus.out, policy: queue, size: 64, accept: others}
+
+  # Steps 4-7: EKF with the exponentially decelerating model, all measurements fused in
+  # capture-time order (late ones re-filtered).
+  - name: tracker
+    plugin: ekf_decel
+    inputs:
+      measurements: {from: [b2w.measurements, rx.out], policy: queue, size: 64}
+
+  # Steps 8-9: the next ROI from the prediction.
+  - name: roi
+    plugin: active_roi
+    inputs:
+      track: tracker.track
+      pose: {from: world/sim.pose, accept: own}
+      camera: camera.camera_out
+      # the track lives in the bias-corrected frame: project it with the corrected pose
+      bias: {from: bias.bias, feedback: true}
+
+  # Step 10 reference: the other robots' measurements alone, fused as the tracker does.
+  # It never sees this robot's own (possibly biased) measurements.
+  - name: ref_tracker
+    plugin: ekf_decel
+    inputs:
+      measurements: {from: rx.out, policy: queue, size: 64}
+
+  # Step 10: self-pose bias from own measurements against ref_tracker: an independent
+  # residual (the fused track holds this robot's own measurements and would see only part
+  # of its bias). What is observed is the offset RELATIVE to the other robots; `track` is
+  # used only until the first reference arrives. No cycle: ref_tracker does not depend on
+  # this node, and its path back through b2w -> bus -> other robot -> rx ends at the
+  # feedback edge b2w.bias.
+  - name: bias
+    plugin: spbc
+    inputs:
+      measurements: b2w.measurements
+      track: {from: tracker.track, feedback: true}
+      reference: ref_tracker.track
+
+  # Formation: distance, altitude, heading; teammate avoidance.
+  - name: controller
+    plugin: formation
+    params: {distance: 8.0, altitude: 8.0}
+    inputs:
+      track: tracker.track
+      pose: {from: world/sim.pose, accept: own}
+      teammates: {from: world/sim.pose, accept: others}

@@ -1,0 +1,5 @@
+add_library(mcdt_sim_camera_nodes STATIC sim_camera_node.cpp)
+target_link_libraries(mcdt_sim_camera_nodes PUBLIC mcdt::sdk)
+target_include_directories(mcdt_sim_camera_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(mcdt_sim_camera_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mcdt_add_plugin(mcdt_sim_camera SOURCES plugin.cpp LIBRARIES mcdt_sim_camera_nodes)
