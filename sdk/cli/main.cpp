@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -116,7 +117,10 @@ int cmd_validate(const std::string& file, const Common& c) {
   std::size_t edges = 0;
   for (const auto& n : spec->nodes) edges += n.inputs.size();
   fmt::print("{}: OK: {} '{}', {} nodes, {} edges, {} mode\n", file,
-             spec->nodes.size() && spec->nodes.front().robot_id ? "fleet" : "pipeline", spec->name,
+             std::any_of(spec->nodes.begin(), spec->nodes.end(), [](const mcdt::NodeSpec& n) { return n.robot_id != 0; })
+                 ? "fleet"
+                 : "pipeline",
+             spec->name,
              spec->nodes.size(), edges, mcdt::to_string(spec->mode));
   return 0;
 }
