@@ -22,6 +22,7 @@
 #     so the measurement covariances are not HOG's.
 #   - the camera info b2w and roi use is the one the frames were rendered with
 #     (camera.camera_out), so `scale` on the camera stays consistent.
+#   - from b2w on this is drone.yaml (as of commit a67a5eb); keep the two in sync.
 pipeline: drone_hog
 nodes:
   # Step 0: the rendered camera frame of this robot.
@@ -63,12 +64,18 @@ nodes:
   # capture-time order (late ones re-filtered).
   - name: tracker
     plugin: ekf_decel
+    # covariances evaluated at the predicted depth: no bias toward the cameras
+    params: {depth_rescale: true}
     inputs:
       measurements: {from: [b2w.measurements, rx.out], policy: queue, size: 64}
 
   # Steps 8-9: the next ROI from the prediction.
   - name: roi
     plugin: active_roi
+    # k = 3 (paper Eqs. 1-2), and no taller than 3.33 x the predicted person: below 30 %
+    # of the ROI the detector's chance falls (paper Sec. III-D, "an upper boundary for
+    # desired ROI size").
+    params: {k_sigma: 3.0, max_height_factor: 3.33}
     inputs:
       track: tracker.track
       pose: {from: world/sim.pose, accept: own}
@@ -76,25 +83,17 @@ nodes:
       # the track lives in the bias-corrected frame: project it with the corrected pose
       bias: {from: bias.bias, feedback: true}
 
-  # Step 10 reference: the other robots' measurements alone, fused as the tracker does.
-  # It never sees this robot's own (possibly biased) measurements.
-  - name: ref_tracker
-    plugin: ekf_decel
-    inputs:
-      measurements: {from: rx.out, policy: queue, size: 64}
-
-  # Step 10: self-pose bias from own measurements against ref_tracker: an independent
-  # residual (the fused track holds this robot's own measurements and would see only part
-  # of its bias). What is observed is the offset RELATIVE to the other robots; `track` is
-  # used only until the first reference arrives. No cycle: ref_tracker does not depend on
-  # this node, and its path back through b2w -> bus -> other robot -> rx ends at the
-  # feedback edge b2w.bias.
+  # Step 10: self-pose bias from own measurements against the fused estimate (the
+  # paper's and the reference's choice). spbc can instead take a `reference` track built
+  # from the other robots' measurements only (statistically cleaner), but under the
+  # paper's detector noise that single-view reference is worse in the closed loop: over
+  # 6 seeds the moving-person truth MSE was 4.9 m^2 with it and 2.5 m^2 without
+  # (plugins/bias/spbc/README.md).
   - name: bias
     plugin: spbc
     inputs:
       measurements: b2w.measurements
       track: {from: tracker.track, feedback: true}
-      reference: ref_tracker.track
 
   # Formation: distance, altitude, heading; teammate avoidance.
   - name: controller
