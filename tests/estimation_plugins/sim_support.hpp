@@ -156,6 +156,8 @@ struct SimOptions {
   /// Detector edge-noise std relative to the paper's (Table I); box_to_world is told the
   /// same (its edge_rel_var_* scaled by its square) unless b2w_params set them.
   double edge_noise_scale = 1.0;
+  /// ekf_decel's depth_rescale, for the fused and the reference trackers.
+  bool depth_rescale = false;
 };
 
 struct SimResult {
@@ -242,14 +244,14 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       NodeContext rctx;
       rctx.node_name = "mav" + std::to_string(r.id) + "/ref_tracker";
       r.ref = std::make_unique<NodeRunner>(NodeRunner::create<nodes::EkfDecelNode>());
-      if (auto st = r.ref->open({}, rctx); !st.ok()) fail("open ref_tracker", st);
+      if (auto st = r.ref->open({{"depth_rescale", o.depth_rescale}}, rctx); !st.ok()) fail("open ref_tracker", st);
     }
   }
   NodeRunner tracker = NodeRunner::create<nodes::EkfDecelNode>();
   {
     NodeContext ctx;
     ctx.node_name = "tracker";
-    if (auto st = tracker.open({}, ctx); !st.ok()) fail("open tracker", st);
+    if (auto st = tracker.open({{"depth_rescale", o.depth_rescale}}, ctx); !st.ok()) fail("open tracker", st);
   }
   Packet last_track;
   Eigen::Vector3d follow = walker.position();  // where the formation centres (lags the person)

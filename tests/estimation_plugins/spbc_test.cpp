@@ -554,6 +554,11 @@ TEST(SpbcReference, VisionAnchoredWithLongDecayImprovesTheFusedTrackButMissesThe
   line("spbc + reference, reference defaults", d);
   line("robot 1 no_bias", b);
   line("spbc + reference, decay 600 s, edge noise x0.35", q);
+  SimOptions rescaled = anchored_vision({{"decay_time_s", 600.0}});
+  rescaled.depth_rescale = true;
+  SimResult rs = run_cooperative_sim(rescaled);
+  for (const auto& f : rs.failures) ADD_FAILURE() << f;
+  line("spbc + reference, decay 600 s, trackers with depth_rescale", rs);
   EXPECT_LT(a.rms2, b.rms2);
   EXPECT_LT(a.rms3, b.rms3);
   EXPECT_LT(d.rms2, b.rms2);
