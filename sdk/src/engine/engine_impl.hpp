@@ -350,6 +350,22 @@ class Runtime {
   void det_push_event(Event&& e);
   void det_start();
   void det_handle(Event& e);
+  /// Hands a published packet to the port's subscribers, then along every edge whose
+  /// robot filter accepts it: deliver(consumer, port, packet, may_trigger). The last
+  /// edge gets the packet moved, the others a copy (one reference count each).
+  template <class Deliver>
+  void fan_out(NodeRt& producer, std::uint32_t port, Packet&& pkt, Deliver&& deliver) {
+    OutPort& o = producer.outputs[port];
+    for (auto& s : o.subscribers) s(pkt);
+    const std::size_t ne = o.edges.size();
+    for (std::size_t i = 0; i < ne; ++i) {
+      const Edge& e = o.edges[i];
+      NodeRt& c = *nodes[e.node];
+      if (!accepts(e.accept, pkt.stamp().robot_id, c.robot_id)) continue;
+      deliver(c, e.port, i + 1 == ne ? std::move(pkt) : Packet(pkt), !e.feedback);
+    }
+  }
+
   void det_publish(NodeRt& producer, std::uint32_t port, Packet&& pkt);
   void det_deliver(NodeRt& n, std::uint32_t port, Packet&& pkt, bool can_trigger);
   void det_try_start(NodeRt& n);

@@ -171,15 +171,9 @@ void Runtime::rt_run_node(NodeRt& n) {
 }
 
 void Runtime::rt_publish(NodeRt& producer, std::uint32_t port, Packet&& pkt) {
-  OutPort& o = producer.outputs[port];
-  for (auto& s : o.subscribers) s(pkt);
-  const std::size_t ne = o.edges.size();
-  for (std::size_t i = 0; i < ne; ++i) {
-    const Edge& e = o.edges[i];
-    NodeRt& c = *nodes[e.node];
-    if (!accepts(e.accept, pkt.stamp().robot_id, c.robot_id)) continue;
-    rt_deliver(c, e.port, i + 1 == ne ? std::move(pkt) : Packet(pkt), !e.feedback);
-  }
+  fan_out(producer, port, std::move(pkt), [this](NodeRt& c, std::uint32_t in, Packet&& p, bool may_trigger) {
+    rt_deliver(c, in, std::move(p), may_trigger);
+  });
 }
 
 void Runtime::rt_deliver(NodeRt& n, std::uint32_t port, Packet&& pkt, bool can_trigger) {
