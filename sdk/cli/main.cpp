@@ -29,6 +29,7 @@
 
 #include <mcdt/config.hpp>
 #include <mcdt/engine.hpp>
+#include <mcdt/log.hpp>
 #include <mcdt/plugin_host.hpp>
 #include <mcdt/version.hpp>
 
@@ -343,7 +344,7 @@ int main(int argc, char** argv) {
                                         std::to_string(mcdt::kPluginAbiVersion) + ", " + MCDT_TOOLCHAIN_TAG + ")");
   app.require_subcommand(1);
   bool verbose = false, quiet = false;
-  app.add_flag("-v,--verbose", verbose, "Debug logging");
+  app.add_flag("-v,--verbose", verbose, "Debug logging, including every node's summary at the end of a run");
   app.add_flag("-q,--quiet", quiet, "Only errors in the log");
 
   Common common;
@@ -395,7 +396,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 1;
   }
-  spdlog::set_level(verbose ? spdlog::level::debug : quiet ? spdlog::level::err : spdlog::level::warn);
+  mcdt::set_log_level(verbose ? mcdt::LogLevel::kDebug : quiet ? mcdt::LogLevel::kError : mcdt::LogLevel::kWarning);
   spdlog::set_pattern("[%l] %v");
 
   if (*run) return cmd_run(file, common, seed, duration, mode);

@@ -6,6 +6,7 @@
 
 #include <Eigen/LU>
 
+#include <mcdt/log.hpp>
 #include <mcdt/estimation/covariance.hpp>
 #include <mcdt/messages/command.hpp>
 #include <mcdt/messages/track.hpp>
@@ -183,7 +184,7 @@ Result<estimation::PersonState> SpbcNode::track_at(const Track& track, TimeNs ca
 
 void SpbcNode::close() {
   const Eigen::Vector3d o = filter_.offset();
-  std::fprintf(stderr,
+  mcdt::logf(mcdt::LogLevel::kInfo,
                "%s: spbc: %llu messages, %llu updates (%llu against the reference, %llu against the fused "
                "track), %llu gated out, %llu without track, %llu invalid, %llu foreign; offset (%.3f, %.3f, "
                "%.3f) m\n",

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <mcdt/log.hpp>
 #include <mcdt/estimation/covariance.hpp>
 #include <mcdt/messages/command.hpp>
 #include <mcdt/messages/detections.hpp>
@@ -198,7 +199,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
 void BoxToWorldNode::close() {
   std::string reasons;
   for (const auto& [k, v] : stats_.reasons) reasons += " " + k + "=" + std::to_string(v);
-  std::fprintf(stderr,
+  mcdt::logf(mcdt::LogLevel::kInfo,
                "%s: box_to_world: %llu frames (%llu rejected), %llu boxes, %llu published, %llu bad boxes, "
                "%llu below threshold, %llu truncated edges;%s\n",
                name_.c_str(), (unsigned long long)stats_.frames, (unsigned long long)stats_.frames_rejected,

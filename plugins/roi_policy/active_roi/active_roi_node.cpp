@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <mcdt/log.hpp>
 #include <mcdt/estimation/covariance.hpp>
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
@@ -133,7 +134,7 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
 void ActiveRoiNode::close() {
   std::string reasons;
   for (const auto& [k, v] : stats_.fallback_reasons) reasons += " " + k + "=" + std::to_string(v);
-  std::fprintf(stderr, "%s: active_roi: %llu runs, %llu from the track, %llu whole-image fallbacks;%s\n",
+  mcdt::logf(mcdt::LogLevel::kInfo, "%s: active_roi: %llu runs, %llu from the track, %llu whole-image fallbacks;%s\n",
                name_.c_str(), (unsigned long long)stats_.runs, (unsigned long long)stats_.from_track,
                (unsigned long long)stats_.fallbacks, reasons.empty() ? " none" : reasons.c_str());
 }

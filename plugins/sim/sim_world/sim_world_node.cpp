@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <mcdt/log.hpp>
 #include <mcdt/geometry/pinhole.hpp>
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
@@ -132,7 +133,7 @@ Status SimWorldNode::open(const Params& p, const NodeContext& context) {
 
 void SimWorldNode::close() {
   if (record_path_.empty()) return;
-  if (Status st = record_.write(record_path_); !st.ok()) std::fprintf(stderr, "sim_world: %s\n", st.message().c_str());
+  if (Status st = record_.write(record_path_); !st.ok()) mcdt::log(mcdt::LogLevel::kError, "sim_world: " + st.message());
 }
 
 Status SimWorldNode::process(ProcessContext& ctx) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <mcdt/log.hpp>
 #include <mcdt/estimation/covariance.hpp>
 #include <mcdt/estimation/kalman.hpp>
 #include <mcdt/messages/track.hpp>
@@ -295,7 +296,7 @@ Status EkfDecelNode::process(ProcessContext& ctx) {
 }
 
 void EkfDecelNode::close() {
-  std::fprintf(stderr,
+  mcdt::logf(mcdt::LogLevel::kInfo,
                "%s: ekf_decel: %llu messages, %llu measurements, %llu invalid, %llu fused, %llu gated out, "
                "%llu nn-discarded, %llu reordered, %llu too old, %llu rebuilt, %llu starts "
                "(resets: %llu gap, %llu backward, %llu rejections)\n",
