@@ -226,7 +226,9 @@ struct NodeRt {
 };
 
 // ---------------------------------------------------------------------------------------
-// Deterministic events
+// Scheduled work: the deterministic event queue and the realtime timer share one item
+// type and one order, (time, insertion counter). The realtime timer uses kTick and
+// kDeliverOut (a delayed emit) only.
 
 struct Event {
   enum Kind : std::uint8_t { kTick, kComplete, kDeliverOut, kDeliverIn };
@@ -287,21 +289,7 @@ struct Executor {
   std::vector<std::thread> workers;
 };
 
-struct TimerItem {
-  enum Kind : std::uint8_t { kTick, kDeliver };
-  TimeNs t = 0;
-  std::uint64_t seq = 0;
-  Kind kind = kTick;
-  std::uint32_t node = 0;
-  std::uint32_t port = 0;
-  std::uint64_t k = 0;
-  Packet packet;
-};
-struct TimerLater {
-  bool operator()(const TimerItem& a, const TimerItem& b) const {
-    return a.t != b.t ? a.t > b.t : a.seq > b.seq;
-  }
-};
+using TimerItem = Event;
 
 // ---------------------------------------------------------------------------------------
 

@@ -48,7 +48,7 @@ bool Runtime::rt_timer_push(TimerItem&& item) {
     if (timer_stop) return false;  // shutting down: the caller drops it
     item.seq = ++timer_seq;
     timer_heap.push_back(std::move(item));
-    std::push_heap(timer_heap.begin(), timer_heap.end(), TimerLater{});
+    std::push_heap(timer_heap.begin(), timer_heap.end(), EventLater{});
     front = timer_heap.front().seq == timer_seq;
   }
   if (front) timer_cv.notify_one();
@@ -156,7 +156,7 @@ void Runtime::rt_run_node(NodeRt& n) {
         active.fetch_add(1);
         TimerItem it;
         it.t = steady_now() + o.delay;
-        it.kind = TimerItem::kDeliver;
+        it.kind = TimerItem::kDeliverOut;
         it.node = n.index;
         it.port = o.port;
         it.packet = std::move(o.packet);
@@ -256,12 +256,12 @@ void Runtime::rt_timer() {
       timer_cv.wait_until(lk, to_tp(t));
       continue;
     }
-    std::pop_heap(timer_heap.begin(), timer_heap.end(), TimerLater{});
+    std::pop_heap(timer_heap.begin(), timer_heap.end(), EventLater{});
     TimerItem it = std::move(timer_heap.back());
     timer_heap.pop_back();
     lk.unlock();
     NodeRt& n = *nodes[it.node];
-    if (it.kind == TimerItem::kDeliver) {
+    if (it.kind == TimerItem::kDeliverOut) {
       rt_publish(n, it.port, std::move(it.packet));
       rt_release();
       lk.lock();
@@ -288,7 +288,7 @@ void Runtime::rt_timer() {
       it.k += 1;
       it.seq = ++timer_seq;
       timer_heap.push_back(std::move(it));
-      std::push_heap(timer_heap.begin(), timer_heap.end(), TimerLater{});
+      std::push_heap(timer_heap.begin(), timer_heap.end(), EventLater{});
     }
   }
 }
@@ -335,7 +335,7 @@ void Runtime::rt_shutdown() {
   {
     std::lock_guard<std::mutex> lk(timer_m);
     for (auto& it : timer_heap)
-      if (it.kind == TimerItem::kDeliver) ++discarded;
+      if (it.kind == TimerItem::kDeliverOut) ++discarded;
     timer_heap.clear();
   }
   for (std::size_t i = 0; i < discarded; ++i) rt_release();
