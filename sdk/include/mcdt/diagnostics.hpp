@@ -46,4 +46,10 @@ class Diagnostics {
 /// "unknown key 'prams'; did you mean 'params'?".
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 
+/// "; did you mean 'x'?" when a candidate is close, "" otherwise: ready to append.
+std::string did_you_mean_hint(const std::string& word, const std::vector<std::string>& candidates);
+
+/// "a, b, c": the candidates listed in an error message.
+std::string join_list(const std::vector<std::string>& items, const std::string& separator = ", ");
+
 }  // namespace mcdt

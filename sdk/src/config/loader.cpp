@@ -31,17 +31,6 @@ using config_detail::is_identifier;
 using config_detail::ParamMark;
 using config_detail::ValidateHints;
 
-std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
-}
-
-std::string suggest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string s = did_you_mean(word, candidates);
-  return s.empty() ? std::string() : "; did you mean '" + s + "'?";
-}
-
 const char* kind_of(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Map: return "a map";
@@ -128,8 +117,8 @@ void check_keys(const Ctx& c, const YAML::Node& map, const std::vector<std::stri
     if (!seen.insert(key).second) c.error(it->first, "duplicate key '" + key + "' in " + where, node, plugin);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
       c.error(it->first,
-              "unknown key '" + key + "' in " + where + suggest(key, allowed) + ". Expected one of: " +
-                  join(allowed),
+              "unknown key '" + key + "' in " + where + did_you_mean_hint(key, allowed) + ". Expected one of: " +
+                  join_list(allowed),
               node, plugin);
   }
 }
@@ -192,13 +181,13 @@ std::optional<E> get_enum(const Ctx& c, const YAML::Node& n, const std::string& 
   std::vector<std::string> names;
   for (const auto& [s, e] : choices) names.push_back(s);
   if (!n.IsScalar()) {
-    c.error(n, what + ": expected one of " + join(names, " | ") + ", got " + kind_of(n), node, plugin);
+    c.error(n, what + ": expected one of " + join_list(names, " | ") + ", got " + kind_of(n), node, plugin);
     return std::nullopt;
   }
   for (const auto& [s, e] : choices)
     if (s == n.Scalar()) return e;
-  c.error(n, what + ": expected one of " + join(names, " | ") + ", got '" + n.Scalar() + "'" +
-                 suggest(n.Scalar(), names),
+  c.error(n, what + ": expected one of " + join_list(names, " | ") + ", got '" + n.Scalar() + "'" +
+                 did_you_mean_hint(n.Scalar(), names),
           node, plugin);
   return std::nullopt;
 }
@@ -527,8 +516,8 @@ std::optional<NodeSpec> parse_node(const Ctx& c, const YAML::Node& y, const Scop
           std::vector<std::string> names;
           for (const auto& p : d->inputs()) names.push_back(p.name);
           c.error(it->first,
-                  "unknown input port '" + port + "'" + suggest(port, names) + ". Inputs of '" + ns.type +
-                      "': " + (names.empty() ? std::string("none") : join(names)),
+                  "unknown input port '" + port + "'" + did_you_mean_hint(port, names) + ". Inputs of '" + ns.type +
+                      "': " + (names.empty() ? std::string("none") : join_list(names)),
                   ns.name, ns.type);
           continue;
         }
@@ -872,7 +861,7 @@ void load_fleet(LoadState& st, const YAML::Node& root, const std::string& file, 
                                   [&](const NodeSpec& n) { return n.name == s.prefix + node; });
           if (nit == nodes.end()) {
             c.error(it->first, "override '" + key + "' of robot '" + rb.name + "': unknown node '" + node + "' in " +
-                                   rf.shown + suggest(node, short_names) + ". Its nodes: " + join(short_names));
+                                   rf.shown + did_you_mean_hint(node, short_names) + ". Its nodes: " + join_list(short_names));
             continue;
           }
           const NodeDescriptor* d = st.registry.find(nit->type);
@@ -882,8 +871,8 @@ void load_fleet(LoadState& st, const YAML::Node& root, const std::string& file, 
             for (const auto& p : d->params()) declared.push_back(p.name);
             c.error(it->first,
                     "override '" + key + "' of robot '" + rb.name + "': node '" + node + "' (" + nit->type +
-                        ") has no parameter '" + param + "'" + suggest(param, declared) +
-                        (declared.empty() ? "" : ". Its parameters: " + join(declared)),
+                        ") has no parameter '" + param + "'" + did_you_mean_hint(param, declared) +
+                        (declared.empty() ? "" : ". Its parameters: " + join_list(declared)),
                     nit->name, nit->type);
             continue;
           }
@@ -1024,7 +1013,7 @@ Status apply_overlay_file(PipelineSpec& spec, const std::string& overlay_path, c
     auto nodes = targets(item.node);
     if (nodes.empty()) {
       c.error(item.key, "override '" + item.key.Scalar() + "': no node '" + item.node + "' in " + spec.file +
-                            suggest(item.node, all_names));
+                            did_you_mean_hint(item.node, all_names));
       continue;
     }
     auto t = get_string(c, item.value, "override '" + item.key.Scalar() + "'");
@@ -1042,7 +1031,7 @@ Status apply_overlay_file(PipelineSpec& spec, const std::string& overlay_path, c
     auto nodes = targets(item.node);
     if (nodes.empty()) {
       c.error(item.key, "override '" + item.key.Scalar() + "': no node '" + item.node + "' in " + spec.file +
-                            suggest(item.node, all_names));
+                            did_you_mean_hint(item.node, all_names));
       continue;
     }
     for (NodeSpec* n : nodes) {
@@ -1053,8 +1042,8 @@ Status apply_overlay_file(PipelineSpec& spec, const std::string& overlay_path, c
         for (const auto& p : d->params()) declared.push_back(p.name);
         c.error(item.key,
                 "override '" + item.key.Scalar() + "': node '" + n->name + "' (" + n->type +
-                    ") has no parameter '" + item.what + "'" + suggest(item.what, declared) +
-                    (declared.empty() ? "" : ". Its parameters: " + join(declared)),
+                    ") has no parameter '" + item.what + "'" + did_you_mean_hint(item.what, declared) +
+                    (declared.empty() ? "" : ". Its parameters: " + join_list(declared)),
                 n->name, n->type);
         break;
       }

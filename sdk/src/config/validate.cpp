@@ -34,17 +34,6 @@ bool is_identifier(const std::string& s) {
 
 namespace {
 
-std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
-}
-
-std::string suggest(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string s = did_you_mean(word, candidates);
-  return s.empty() ? std::string() : "; did you mean '" + s + "'?";
-}
-
 std::string file_stem(const std::string& path) {
   auto slash = path.find_last_of('/');
   std::string f = slash == std::string::npos ? path : path.substr(slash + 1);
@@ -64,7 +53,7 @@ std::string list_ports(const std::vector<PortSpec>& ports) {
   if (ports.empty()) return "none";
   std::vector<std::string> out;
   for (const auto& p : ports) out.push_back("'" + p.name + "' (" + p.type_id + ")");
-  return join(out);
+  return join_list(out);
 }
 
 bool valid_node_name(const std::string& name) {
@@ -93,12 +82,12 @@ std::string relative_name(const std::string& target, const std::string& from) {
 
 std::string unknown_type_message(const std::string& type, const PluginRegistry& registry) {
   auto known = registry.node_types();
-  std::string msg = "unknown node type '" + type + "'" + suggest(type, known);
+  std::string msg = "unknown node type '" + type + "'" + did_you_mean_hint(type, known);
   if (known.empty())
     msg += ". No node types are registered: no plugin was loaded (check plugin_paths: in the file, "
            "--plugin-path or $MCDT_PLUGIN_PATH)";
   else
-    msg += ". Known node types: " + join(known);
+    msg += ". Known node types: " + join_list(known);
   const auto& refused = registry.refusals();
   if (!refused.empty()) {
     // A refused library whose file name resembles the type is the likely culprit.
@@ -110,9 +99,9 @@ std::string unknown_type_message(const std::string& type, const PluginRegistry& 
       (match ? likely : others).push_back(r.path + " (" + r.reason.message() + ")");
     }
     if (!likely.empty())
-      msg += ". It may come from a library that was refused: " + join(likely, "; ");
+      msg += ". It may come from a library that was refused: " + join_list(likely, "; ");
     else if (others.size() <= 5)
-      msg += ". Refused libraries that might have provided it: " + join(others, "; ");
+      msg += ". Refused libraries that might have provided it: " + join_list(others, "; ");
     else
       msg += ". " + std::to_string(others.size()) + " libraries were refused (see `mcdt plugins`)";
   }
@@ -195,8 +184,8 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
 
     if (!exec_names.count(n.executor))
       local.error(hint_exec_mark(n),
-                  "unknown executor '" + n.executor + "'" + suggest(n.executor, exec_list) +
-                      ". Declared executors: " + join(exec_list) + " (declare it under `executors:`)",
+                  "unknown executor '" + n.executor + "'" + did_you_mean_hint(n.executor, exec_list) +
+                      ". Declared executors: " + join_list(exec_list) + " (declare it under `executors:`)",
                   n.name, n.type);
     if (!std::isfinite(n.tick_hz) || n.tick_hz < 0)
       local.error(n.mark, "tick_hz must be a finite number >= 0, got " + std::to_string(n.tick_hz), n.name,
@@ -208,7 +197,7 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
     if (n.type.empty()) {
       auto known = registry.node_types();
       local.error(n.mark, "missing `plugin:`: which node type to run. Known node types: " +
-                              (known.empty() ? std::string("none (no plugin loaded)") : join(known)),
+                              (known.empty() ? std::string("none (no plugin loaded)") : join_list(known)),
                   n.name);
       continue;
     }
@@ -226,9 +215,9 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
       const ParamSpec* ps = d->find_param(pname);
       if (!ps) {
         local.error(hint_param_mark(n, pname, true),
-                    "unknown parameter '" + pname + "'" + suggest(pname, declared) +
+                    "unknown parameter '" + pname + "'" + did_you_mean_hint(pname, declared) +
                         (declared.empty() ? ". This node type has no parameters"
-                                          : ". Parameters of '" + n.type + "': " + join(declared)),
+                                          : ". Parameters of '" + n.type + "': " + join_list(declared)),
                     n.name, n.type);
         continue;
       }
@@ -269,7 +258,7 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
         in = d->find_input(b.port);
         if (!in) {
           local.error(bm,
-                      "unknown input port '" + b.port + "'" + suggest(b.port, port_names(d->inputs())) +
+                      "unknown input port '" + b.port + "'" + did_you_mean_hint(b.port, port_names(d->inputs())) +
                           ". Inputs of '" + n.type + "': " + list_ports(d->inputs()),
                       n.name, n.type);
         }
@@ -313,7 +302,7 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
         std::string shown = relative_name(b.from_node, n.name);
         local.error(bm,
                     "input '" + b.port + "': unknown node '" + shown + "' in '" + shown + "." + b.from_port +
-                        "'" + suggest(shown, rel) +
+                        "'" + did_you_mean_hint(shown, rel) +
                         (shown.rfind("world/", 0) == 0 && n.name.find('/') == std::string::npos
                              ? ". 'world/...' nodes exist only when this pipeline is a robot of a fleet file; "
                                "validate the fleet file instead"
@@ -329,7 +318,7 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
       if (!out) {
         local.error(bm,
                     "input '" + b.port + "': node '" + shown + "' (" + pd->type_name() + ") has no output '" +
-                        b.from_port + "'" + suggest(b.from_port, port_names(pd->outputs())) +
+                        b.from_port + "'" + did_you_mean_hint(b.from_port, port_names(pd->outputs())) +
                         ". Its outputs: " + list_ports(pd->outputs()),
                     n.name, n.type);
         continue;
@@ -411,7 +400,7 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
       for (std::size_t v : path) names.push_back(spec.nodes[v].name);
       names.push_back(spec.nodes[start].name);
       local.error(spec.nodes[start].mark,
-                  "cycle not broken by a feedback edge: " + join(names, " -> ") +
+                  "cycle not broken by a feedback edge: " + join_list(names, " -> ") +
                       "; mark one of its inputs `feedback: true` (with max_staleness_ms) to close the loop",
                   spec.nodes[start].name, spec.nodes[start].type);
     }

@@ -112,4 +112,15 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
   return {};
 }
 
+std::string did_you_mean_hint(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string s = did_you_mean(word, candidates);
+  return s.empty() ? std::string() : "; did you mean '" + s + "'?";
+}
+
+std::string join_list(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
 }  // namespace mcdt

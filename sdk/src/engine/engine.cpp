@@ -31,21 +31,6 @@ const NodeStats* RunSummary::node(const std::string& name) const {
 
 namespace engine_detail {
 
-namespace {
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
-std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string s = did_you_mean(word, candidates);
-  return s.empty() ? std::string() : "; did you mean '" + s + "'?";
-}
-
-}  // namespace
-
 Runtime::~Runtime() {
   stop_requested.store(true);
   if (rt_threads_running) rt_shutdown();
@@ -114,8 +99,8 @@ Result<std::unique_ptr<Runtime>> Runtime::build(PipelineSpec spec_in, std::share
     const NodeDescriptor* desc = rt->registry->find(ns.type);
     if (!desc)
       return NotFound("node '" + ns.name + "': unknown node type '" + ns.type + "'" +
-                      suggestion(ns.type, rt->registry->node_types()) +
-                      ". Known node types: " + join(rt->registry->node_types()));
+                      did_you_mean_hint(ns.type, rt->registry->node_types()) +
+                      ". Known node types: " + join_list(rt->registry->node_types()));
     auto inst = rt->registry->create(ns.type);
     if (!inst) return inst.status().with_context("node '" + ns.name + "' (" + ns.type + ")");
 
@@ -140,7 +125,7 @@ Result<std::unique_ptr<Runtime>> Runtime::build(PipelineSpec spec_in, std::share
     auto eit = std::find(exec_names.begin(), exec_names.end(), ns.executor);
     if (eit == exec_names.end())
       return NotFound("node '" + ns.name + "': unknown executor '" + ns.executor + "'" +
-                      suggestion(ns.executor, exec_names) + ". Declared executors: " + join(exec_names));
+                      did_you_mean_hint(ns.executor, exec_names) + ". Declared executors: " + join_list(exec_names));
     n->executor = static_cast<std::uint32_t>(eit - exec_names.begin());
     for (const auto& ps : desc->inputs()) {
       InPort p;
@@ -172,7 +157,7 @@ Result<std::unique_ptr<Runtime>> Runtime::build(PipelineSpec spec_in, std::share
         std::vector<std::string> names;
         for (const auto& p : n.inputs) names.push_back(p.name);
         return NotFound("node '" + ns.name + "' (" + ns.type + "): unknown input port '" + b.port + "'" +
-                        suggestion(b.port, names) + ". Inputs: " + join(names));
+                        did_you_mean_hint(b.port, names) + ". Inputs: " + join_list(names));
       }
       InPort& p = n.inputs[pi];
       if (!configured[pi]) {
@@ -215,7 +200,7 @@ Result<std::unique_ptr<Runtime>> Runtime::build(PipelineSpec spec_in, std::share
       auto pit = by_name.find(b.from_node);
       if (pit == by_name.end())
         return NotFound("node '" + ns.name + "': input '" + b.port + "' reads from unknown node '" + b.from_node +
-                        "'" + suggestion(b.from_node, node_names));
+                        "'" + did_you_mean_hint(b.from_node, node_names));
       NodeRt& prod = *rt->nodes[pit->second];
       std::uint32_t oi = 0;
       while (oi < prod.outputs.size() && prod.outputs[oi].name != b.from_port) ++oi;
@@ -223,8 +208,8 @@ Result<std::unique_ptr<Runtime>> Runtime::build(PipelineSpec spec_in, std::share
         std::vector<std::string> names;
         for (const auto& o : prod.outputs) names.push_back(o.name);
         return NotFound("node '" + ns.name + "': input '" + b.port + "' reads from '" + b.from_node + "." +
-                        b.from_port + "', which has no such output" + suggestion(b.from_port, names) +
-                        ". Outputs of '" + prod.type + "': " + join(names));
+                        b.from_port + "', which has no such output" + did_you_mean_hint(b.from_port, names) +
+                        ". Outputs of '" + prod.type + "': " + join_list(names));
       }
       prod.outputs[oi].edges.push_back(Edge{i, pi, b.accept, b.feedback && b.policy != InputPolicy::kQueue});
       if (!b.feedback) succ[pit->second].push_back(i);
@@ -306,7 +291,7 @@ static Status find_port(const Runtime& rt, const std::string& node_port, Lookup&
     std::vector<std::string> names;
     for (const auto& n : rt.nodes) names.push_back(n->name);
     return NotFound("unknown node '" + std::string(node) + "' in '" + node_port + "'" +
-                    suggestion(std::string(node), names));
+                    did_you_mean_hint(std::string(node), names));
   }
   for (std::size_t i = 0; i < out.node->outputs.size(); ++i)
     if (out.node->outputs[i].name == port) out.output = static_cast<int>(i);
@@ -319,8 +304,8 @@ static Status find_port(const Runtime& rt, const std::string& node_port, Lookup&
     ports = outs;
     ports.insert(ports.end(), ins.begin(), ins.end());
     return NotFound("node '" + std::string(node) + "' (" + out.node->type + ") has no port '" + std::string(port) +
-                    "'" + suggestion(std::string(port), ports) + ". Outputs: " + (outs.empty() ? "none" : join(outs)) +
-                    "; inputs: " + (ins.empty() ? "none" : join(ins)));
+                    "'" + did_you_mean_hint(std::string(port), ports) + ". Outputs: " + (outs.empty() ? "none" : join_list(outs)) +
+                    "; inputs: " + (ins.empty() ? "none" : join_list(ins)));
   }
   return OkStatus();
 }
@@ -330,7 +315,7 @@ static std::string external_inputs(const Runtime& rt) {
   for (const auto& n : rt.nodes)
     for (const auto& p : n->inputs)
       if (p.external) v.push_back(n->name + "." + p.name);
-  return v.empty() ? std::string("none (mark an input binding `external: true`)") : join(v);
+  return v.empty() ? std::string("none (mark an input binding `external: true`)") : join_list(v);
 }
 
 Status Runtime::push(const std::string& node_port, Packet packet) {

@@ -316,10 +316,9 @@ const PluginInfo* PluginRegistry::plugin_of(const std::string& type_name) const 
 Result<NodeInstance> PluginRegistry::create(const std::string& type_name) const {
   auto it = impl_->types.find(type_name);
   if (it == impl_->types.end()) {
-    std::string known;
-    for (const auto& [n, e] : impl_->types) known += (known.empty() ? "" : ", ") + n;
-    std::string s = did_you_mean(type_name, node_types());
-    return NotFound("unknown node type '" + type_name + "'" + (s.empty() ? "" : "; did you mean '" + s + "'?") +
+    const std::vector<std::string> types = node_types();
+    const std::string known = join_list(types);
+    return NotFound("unknown node type '" + type_name + "'" + did_you_mean_hint(type_name, types) +
                     ". Known node types: " + (known.empty() ? "none (no plugin loaded)" : known));
   }
   const auto& f = it->second.desc->factory();
