@@ -250,5 +250,79 @@ TEST(EkfDecelDepth, RescaleRemovesTheBiasTowardTheCamera) {
   EXPECT_LT(plain, -0.3);                          // biased toward the camera
   EXPECT_LT(std::abs(rescaled), std::abs(plain) / 3);
 }
+
+// update_space image: the tracker updates with the box itself. A standing person seen by one
+// camera at the paper's geometry through a fixed ROI with the paper's edge noise; the mean
+// range error over 20 seeds against world-space updates of the same boxes.
+TEST(EkfDecelImage, BoxUpdatesRemoveTheRangeBiasOfTheConvertedMeasurement) {
+  const CameraInfo cam = reference_camera();
+  const Eigen::Vector3d P(0, 0, 0.845);
+  const Pose pose = observer_pose(P, 0.0);
+  const BoundingBox tb = *true_box(cam, pose, P, 1.69);
+  RegionOfInterest roi;
+  roi.height = 3.0 * tb.height();
+  roi.width = roi.height * 4.0 / 3.0;
+  roi.x = tb.center_u() - 0.5 * roi.width;
+  roi.y = 0.5 * (tb.top + tb.bottom) - 0.5 * roi.height;
+  const geometry::ImageRect rect{roi.x, roi.y, roi.width, roi.height};
+  PoseWithCovariance robot;
+  robot.pose = pose;
+  robot.covariance = geometry::Matrix6d::Identity() * 1e-8;
+  const Eigen::Vector3d ray = (P - pose.position).normalized();
+  auto range_bias = [&](const std::string& space, std::size_t* box_updates) {
+    double sum = 0;
+    const int seeds = 20;
+    for (int seed = 0; seed < seeds; ++seed) {
+      std::mt19937_64 rng(2000 + seed);
+      NodeRunner r = open_tracker({{"update_space", space}, {"velocity_noise", std::vector<double>{0.01, 0.01, 0.01}}});
+      for (int k = 0; k < 200; ++k) {
+        auto nb = noisy_box(tb, roi, rng, false);
+        if (!nb) continue;
+        const geometry::EdgeVariances ev = geometry::edge_variances(*nb, rect);
+        auto m = geometry::box_to_world(*nb, ev, cam.intrinsics, cam.mount, robot);
+        if (!m) continue;
+        Msg msg;
+        msg.capture = from_seconds(0.257 * k);
+        msg.robot = 1;
+        msg.wm.robot_id = 1;
+        msg.wm.robot_pose = robot;
+        msg.wm.measurements.push_back(
+            {m->z, m->Q, 0.9f, geometry::BoxObservation{*nb, ev, cam.intrinsics, cam.mount, robot, {}, {}, {}}});
+        send(r, msg, std::uint64_t(k));
+      }
+      const Track* t = r.last<Track>("track");
+      EXPECT_NE(t, nullptr);
+      if (t) sum += (t->state.head<3>() - P).dot(ray);
+      *box_updates += r.node<nodes::EkfDecelNode>().box_updates();
+    }
+    return sum / seeds;
+  };
+  std::size_t world_boxes = 0, image_boxes = 0;
+  const double world = range_bias("world", &world_boxes), image = range_bias("image", &image_boxes);
+  std::printf("mean range error along the line of sight: world %.3f m, image %.3f m (%zu box updates)\n", world,
+              image, image_boxes);
+  EXPECT_EQ(world_boxes, 0u);
+  EXPECT_GT(image_boxes, 3000u);
+  EXPECT_GT(std::abs(world), 0.2);
+  EXPECT_LT(std::abs(image), std::abs(world) / 3);
+}
+
+TEST(EkfDecelImage, MeasurementsWithoutABoxUseZAndAreCounted) {
+  NodeRunner r = open_tracker({{"update_space", std::string("image")}});
+  for (int k = 0; k < 5; ++k) {
+    Msg m;
+    m.capture = from_seconds(0.25 * k);
+    m.robot = 2;
+    m.wm.robot_id = 2;
+    m.wm.measurements.push_back({Eigen::Vector3d(1, 2, 0.85), Eigen::Matrix3d::Identity() * 0.2, 0.9f, std::nullopt});
+    send(r, m, std::uint64_t(k));
+  }
+  const auto& node = r.node<nodes::EkfDecelNode>();
+  EXPECT_EQ(node.stats().without_box, 5u);
+  EXPECT_EQ(node.box_updates(), 0u);
+  EXPECT_EQ(node.stats().fused, 5u);
+  ASSERT_NE(r.last<Track>("track"), nullptr);
+  EXPECT_NEAR(r.last<Track>("track")->state.x(), 1.0, 0.1);
+}
 }  // namespace
 }  // namespace mcdt::simtest

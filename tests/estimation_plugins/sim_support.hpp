@@ -5,6 +5,7 @@
 // shared scene pieces (camera, observer poses, noise-free and noisy person boxes).
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -158,6 +159,12 @@ struct SimOptions {
   double edge_noise_scale = 1.0;
   /// ekf_decel's depth_rescale, for the fused and the reference trackers.
   bool depth_rescale = false;
+  /// ekf_decel's update_space (fused and reference trackers): "world" or "image".
+  std::string tracker_update_space = "world";
+  double person_speed = 1.4;  ///< the walker's speed, m/s
+  /// Called with every box_to_world output: robot id (1, 2), the measurements, the true
+  /// person centroid and the robot's true pose (for per-measurement error statistics).
+  std::function<void(std::uint32_t, const WorldMeasurements&, const Eigen::Vector3d&, const Pose&)> on_measurement;
 };
 
 struct SimResult {
@@ -179,7 +186,7 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
   const CameraInfo cam = reference_camera();
   std::mt19937_64 rng(o.seed * 7919 + 17);
   std::normal_distribution<double> n(0.0, 1.0);
-  Walker walker(o.seed);
+  Walker walker(o.seed, o.person_speed);
 
   struct Robot {
     std::uint32_t id;
@@ -244,14 +251,14 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       NodeContext rctx;
       rctx.node_name = "mav" + std::to_string(r.id) + "/ref_tracker";
       r.ref = std::make_unique<NodeRunner>(NodeRunner::create<nodes::EkfDecelNode>());
-      if (auto st = r.ref->open({{"depth_rescale", o.depth_rescale}}, rctx); !st.ok()) fail("open ref_tracker", st);
+      if (auto st = r.ref->open({{"depth_rescale", o.depth_rescale}, {"update_space", o.tracker_update_space}}, rctx); !st.ok()) fail("open ref_tracker", st);
     }
   }
   NodeRunner tracker = NodeRunner::create<nodes::EkfDecelNode>();
   {
     NodeContext ctx;
     ctx.node_name = "tracker";
-    if (auto st = tracker.open({{"depth_rescale", o.depth_rescale}}, ctx); !st.ok()) fail("open tracker", st);
+    if (auto st = tracker.open({{"depth_rescale", o.depth_rescale}, {"update_space", o.tracker_update_space}}, ctx); !st.ok()) fail("open tracker", st);
   }
   Packet last_track;
   Eigen::Vector3d follow = walker.position();  // where the formation centres (lags the person)
@@ -320,12 +327,20 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       if (outs.empty()) continue;
       const Packet meas = outs.back();
       res.measurements += int(meas.get<WorldMeasurements>()->measurements.size());
+      if (o.on_measurement) o.on_measurement(r.id, *meas.get<WorldMeasurements>(), P, true_pose);
 
       // 3) Bias (against the track before this measurement), then the tracker.
       if (r.bias) {
         r.bias->set_input_packet("measurements", meas);
         if (last_track) r.bias->set_input_packet("track", last_track);
-        if (r.ref && r.last_ref) r.bias->set_input_packet("reference", r.last_ref);
+        if (r.ref && r.last_ref) {
+          if (getenv("TRUEREF")) {
+            Track tt = *r.last_ref.get<Track>();
+            tt.state.head<3>() = P; tt.state.tail<3>().setZero(); tt.time = now;
+            tt.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-4;
+            r.bias->set_input("reference", tt, stamp);
+          } else r.bias->set_input_packet("reference", r.last_ref);
+        }
         if (auto st = r.bias->process(); !st.ok()) fail("bias", st);
         auto b = r.bias->take_outputs("bias");
         if (!b.empty()) r.last_bias = b.back();

@@ -1,6 +1,8 @@
 // Self-pose bias correction: the PoseBiasFilter math and the closed loop with two robots.
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 #include <Eigen/LU>
 #include <gtest/gtest.h>
@@ -511,7 +513,8 @@ TEST(SpbcReference, BothRobotsEstimatingObserveOnlyTheirRelativeOffset) {
 
 // ---- The same with the vision model (box_to_world, paper detector noise) -------------
 // Robot 1 spbc + reference (a tracker of robot 2's measurements), robot 2 the no_bias
-// anchor, decay 600 s. Here the 0.3 m target is NOT met (measured, seed 11: about 1.2 m
+// anchor, decay 600 s, the WORLD residual (update_space: world; the image-space update
+// that removes this bias is tested at the end of this file). Here the 0.3 m target is NOT met (measured, seed 11: about 1.2 m
 // final, 1.1 m over the last 30 s; 4 seeds: 1.5 m): with fixed viewing directions each
 // horizontal offset component is seen through ONE monocular depth - along robot 1's ray
 // through its own measurement, along robot 2's through the single-robot reference - and
@@ -569,3 +572,136 @@ TEST(SpbcReference, VisionAnchoredWithLongDecayImprovesTheFusedTrackButMissesThe
 }  // namespace
 }  // namespace mcdt::simtest
 
+
+namespace mcdt::simtest {
+namespace {
+
+// ---- Image-space offset updates (PoseBiasFilter::update_box) ---------------------------
+// One robot at the paper's geometry (8 m out, 8 m up, camera 45 deg down) sees a standing
+// person through a fixed ROI three times the box height, with the paper's edge noise;
+// its reported position carries a constant 2 m offset. The reference is exact, so only
+// the offset estimator is under test: 5000 boxes, constant-offset model (no decay, q = 0).
+struct StaticImageResult {
+  Eigen::Vector3d offset;
+  Eigen::Matrix3d covariance;
+};
+StaticImageResult static_image_offset(bool pose_noise, bool linearise_at_previous, std::uint64_t seed) {
+  const CameraInfo cam = reference_camera();
+  const Eigen::Vector3d P(0, 0, 0.845);
+  const Pose truth = observer_pose(P, 0.0);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  estimation::PoseBiasParams bp;
+  bp.decay_time = std::numeric_limits<double>::infinity();
+  bp.process_noise.setZero();
+  estimation::PoseBiasFilter f(bp);
+  f.reset(0);
+  const BoundingBox tb = *true_box(cam, truth, P, 1.69);
+  RegionOfInterest roi;
+  roi.height = 3.0 * tb.height();
+  roi.width = roi.height * 4.0 / 3.0;
+  roi.x = tb.center_u() - 0.5 * roi.width;
+  roi.y = 0.5 * (tb.top + tb.bottom) - 0.5 * roi.height;
+  std::optional<Pose> previous;
+  for (int k = 0; k < 5000; ++k) {
+    auto nb = noisy_box(tb, roi, rng, false);
+    if (!nb) continue;
+    geometry::BoxObservation obs;
+    obs.box = *nb;
+    obs.edge_variances = geometry::edge_variances(*nb, geometry::ImageRect{roi.x, roi.y, roi.width, roi.height});
+    obs.intrinsics = cam.intrinsics;
+    obs.mount = cam.mount;
+    // Reported = true + offset (+ white noise of the reference's 0.06 m^2 per axis),
+    // corrected by the offset published so far.
+    const Eigen::Vector3d applied = f.offset();
+    obs.pose.pose = truth;
+    obs.pose.pose.position += kOffset - applied;
+    obs.pose.covariance = geometry::Matrix6d::Identity() * 1e-8;
+    if (pose_noise) {
+      for (int i = 0; i < 3; ++i) obs.pose.pose.position[i] += std::sqrt(0.06) * n(rng);
+      obs.pose.covariance.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() * 0.06;
+    }
+    if (linearise_at_previous && previous) obs.linearization_pose = *previous;
+    previous = obs.pose.pose;
+    auto r = f.update_box(obs, P, Eigen::Matrix3d::Identity() * 1e-8, applied);
+    if (!r.ok()) {
+      ADD_FAILURE() << r.status().to_string();
+      break;
+    }
+  }
+  return {f.offset(), f.covariance()};
+}
+
+TEST(PoseBiasFilterImage, ConstantOffsetFromBoxesIsUnbiasedWhenLinearisedAwayFromThisFramesPoseNoise) {
+  const StaticImageResult clean = static_image_offset(false, false, 5);
+  const StaticImageResult at_reported = static_image_offset(true, false, 5);
+  const StaticImageResult at_previous = static_image_offset(true, true, 5);
+  auto line = [](const char* label, const StaticImageResult& r) {
+    const Eigen::Vector3d e = r.offset - kOffset;
+    std::printf("[ spbc ] image space, static, %s: offset (%.3f, %.3f, %.3f) error %.3f m, sd (%.3f, %.3f, %.3f) m, "
+                "NEES %.1f\n",
+                label, r.offset.x(), r.offset.y(), r.offset.z(), e.norm(), std::sqrt(r.covariance(0, 0)),
+                std::sqrt(r.covariance(1, 1)), std::sqrt(r.covariance(2, 2)), e.dot(r.covariance.inverse() * e));
+  };
+  line("no pose noise", clean);
+  line("white pose noise, Jacobians at the reported pose", at_reported);
+  line("white pose noise, Jacobians at the previous pose", at_previous);
+  // Honest covariance without pose noise: the error is within chi-square(3) 99.9 % (16.3).
+  const Eigen::Vector3d e0 = clean.offset - kOffset;
+  EXPECT_LT(e0.dot(clean.covariance.inverse() * e0), 16.3);
+  EXPECT_LT(e0.norm(), 0.1);
+  // Linearised at the reported pose, the pose noise leaks into the range (errors in
+  // variables): the mechanism linearization_pose exists for.
+  EXPECT_GT((at_reported.offset - kOffset).norm(), 0.5);
+  EXPECT_LT((at_previous.offset - kOffset).norm(), 0.1);
+}
+
+// The vision simulation with the image-space offset update: robot 1 (2 m offset) runs
+// spbc with update_space image against a reference tracker of robot 2's measurements;
+// robot 2 is the no_bias anchor; the trackers update in image space too. The offset is
+// constant, so the bias model admits one (no decay, q = 2e-4 m^2/s); the world-space
+// residual with the same model and depth_rescale trackers is the comparison.
+TEST(SpbcReference, VisionAnchoredImageSpaceEstimatesTheConstantOffset) {
+  const std::map<std::string, ParamValue> constant{{"decay_time_s", 1e9},
+                                                   {"process_noise", std::vector<double>{2e-4, 2e-4, 2e-4}}};
+  Eigen::Vector3d mean_image = Eigen::Vector3d::Zero(), mean_world = Eigen::Vector3d::Zero();
+  double err_image = 0, err_world = 0, rms_image = 0, rms_world = 0, rms_nb = 0;
+  for (int seed = 11; seed < 11 + kSeeds; ++seed) {
+    auto image_params = constant;
+    image_params["update_space"] = std::string("image");
+    SimOptions im = anchored_vision(image_params);
+    im.seed = std::uint64_t(seed);
+    im.tracker_update_space = "image";
+    SimOptions wo = anchored_vision(constant);
+    wo.seed = std::uint64_t(seed);
+    wo.depth_rescale = true;
+    SimOptions nb = im;
+    nb.bias = BiasMode::kNoBias;
+    const SimResult a = run_cooperative_sim(im), b = run_cooperative_sim(wo), c = run_cooperative_sim(nb);
+    for (const SimResult* r : {&a, &b, &c})
+      for (const auto& f : r->failures) ADD_FAILURE() << f;
+    ASSERT_TRUE(a.spbc1.has_value());
+    EXPECT_GT(a.spbc1->box_updates, 400u);
+    EXPECT_EQ(a.spbc1->without_box, 0u);
+    mean_image += a.bias1_tail / kSeeds;
+    mean_world += b.bias1_tail / kSeeds;
+    err_image += (a.bias1_tail - kOffset).norm() / kSeeds;
+    err_world += (b.bias1_tail - kOffset).norm() / kSeeds;
+    rms_image += a.rms2 / kSeeds;
+    rms_world += b.rms2 / kSeeds;
+    rms_nb += c.rms2 / kSeeds;
+  }
+  std::printf("[ spbc ] vision, anchored, constant-offset model, %d seeds: image space: last-30-s mean error %.3f m "
+              "(avg over seeds), mean of the seeds (%.3f, %.3f, %.3f) error %.3f m, fused 2D RMS %.3f m | world "
+              "space + depth_rescale: %.3f m, (%.3f, %.3f, %.3f) error %.3f m, RMS %.3f m | image trackers, robot 1 "
+              "no_bias: RMS %.3f m\n",
+              kSeeds, err_image, mean_image.x(), mean_image.y(), mean_image.z(), (mean_image - kOffset).norm(),
+              rms_image, err_world, mean_world.x(), mean_world.y(), mean_world.z(), (mean_world - kOffset).norm(),
+              rms_world, rms_nb);
+  EXPECT_LT((mean_image - kOffset).norm(), 0.3);  // no systematic error left
+  EXPECT_LT(err_image, 0.6 * err_world);
+  EXPECT_LT(rms_image, rms_nb);
+}
+
+}  // namespace
+}  // namespace mcdt::simtest

@@ -47,6 +47,9 @@ NodeDescriptor SpbcNode::describe() {
                        "track until then), reference only, or track only"})
       .param(ParamSpec{"measurements_corrected", ParamType::kBool, true, {}, {}, {}, {},
                        "box_to_world already removed this node's last published offset (its bias input is wired)"})
+      .param(ParamSpec{"update_space", ParamType::kString, std::string("world"), {}, {}, {"world", "image"}, {},
+                       "observe the offset as z - p in world (the reference's) or as the own box against the box "
+                       "p predicts (image; needs box_to_world's attach_box)"})
       .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the model predicting the track to z's time, s"))
       .param(list3("velocity_noise", {0.5, 0.5, 0.1}, 0.0, "velocity noise of that model, m^2/s^3"));
 }
@@ -71,12 +74,14 @@ Status SpbcNode::open(const Params& p, const NodeContext& context) {
   if (!g) return g.status().with_context("spbc");
   gate_ = *g;
   corrected_ = p.get<bool>("measurements_corrected");
+  image_space_ = p.get<std::string>("update_space") == "image";
   const std::string& residual = p.get<std::string>("residual");
   residual_ = residual == "reference" ? Residual::kReference
               : residual == "track"   ? Residual::kTrack
                                       : Residual::kAuto;
   seen_reference_ = false;
   started_ = false;
+  previous_pose_.reset();
   published_.setZero();
   stats_ = {};
   return OkStatus();
@@ -124,11 +129,17 @@ Status SpbcNode::process(ProcessContext& ctx) {
     const estimation::PersonState& s = *predicted;
     const Eigen::Vector3d p = s.mean.head<3>();
     const Eigen::Matrix3d Ppp = s.covariance.topLeftCorner<3, 3>();
-    std::size_t best = wm->measurements.size();
+    // Linearise at this robot's previous pose: independent of this frame's pose noise.
+    std::vector<WorldMeasurement> own = wm->measurements;
+    if (image_space_ && previous_pose_ && capture - previous_pose_time_ <= from_seconds(1.0)) {
+      for (auto& w : own)
+        if (w.box) w.box->linearization_pose = *previous_pose_;
+    }
+    std::size_t best = own.size();
     double best_nis = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < wm->measurements.size(); ++i) {
-      const WorldMeasurement& w = wm->measurements[i];
-      auto d2 = filter_.nis(w.z, w.covariance, p, Ppp, applied);
+    for (std::size_t i = 0; i < own.size(); ++i) {
+      const WorldMeasurement& w = own[i];
+      auto d2 = use_box(w) ? filter_.nis_box(*w.box, p, Ppp, applied) : filter_.nis(w.z, w.covariance, p, Ppp, applied);
       if (!d2) {
         ++stats_.invalid;
         stats_.last_reason = "measurement " + std::to_string(i) + " not used: " + d2.status().message();
@@ -139,19 +150,23 @@ Status SpbcNode::process(ProcessContext& ctx) {
         best = i;
       }
     }
-    if (best < wm->measurements.size()) {
+    if (best < own.size()) {
       if (!gate_.accepts(best_nis)) {
         ++stats_.gated_out;
         stats_.last_reason = "nearest own measurement outside the gate (NIS " + std::to_string(best_nis) + ")";
       } else {
-        const WorldMeasurement& w = wm->measurements[best];
-        auto r = filter_.update(w.z, w.covariance, p, Ppp, applied, nullptr);
+        const WorldMeasurement& w = own[best];
+        const bool box = use_box(w);
+        if (image_space_ && !w.box) ++stats_.without_box;
+        auto r = box ? filter_.update_box(*w.box, p, Ppp, applied, nullptr)
+                     : filter_.update(w.z, w.covariance, p, Ppp, applied, nullptr);
         if (!r) {
           ++stats_.invalid;
           stats_.last_reason = r.status().message();
         } else {
           ++stats_.updates;
           ++(use_reference ? stats_.updates_reference : stats_.updates_track);
+          if (box) ++stats_.box_updates;
           const Eigen::Matrix3d noise = w.covariance + Ppp;
           stats_.noise_variance_sum += noise.diagonal();
           stats_.information_sum += noise.inverse().diagonal();
@@ -159,6 +174,10 @@ Status SpbcNode::process(ProcessContext& ctx) {
         }
       }
     }
+  }
+  if (wm->robot_pose.pose.position.allFinite() && wm->robot_pose.pose.rpy.allFinite()) {
+    previous_pose_ = wm->robot_pose.pose;
+    previous_pose_time_ = capture;
   }
   BiasEstimate out;
   out.offset = filter_.offset();

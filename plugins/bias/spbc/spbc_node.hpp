@@ -29,6 +29,13 @@
 // reference - only against `reference` (no update without one); track - only against
 // `track` (a connected reference is ignored).
 //
+// `update_space: image` observes the offset in pixels instead: the own box (from
+// box_to_world's attach_box) against the box the track predicts from the camera moved
+// back by the offset not yet applied (PoseBiasFilter::update_box), free of the depth bias
+// of the 3D residual. Its Jacobians are taken at this robot's previous pose (within 1 s),
+// not this frame's, whose white noise would otherwise leak into the range (see
+// geometry/box_observation.hpp).
+//
 // Per message: the offset is decayed to the message's capture time; then, only when the
 // chosen track is initialized and valid, it is predicted to that time with the
 // decelerating model (estimation::ExponentialDecelerationModel) and the own measurement
@@ -49,6 +56,7 @@
 //   (and on box_to_world:  bias: {from: spbc.bias, feedback: true, policy: latest})
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -58,6 +66,7 @@
 #include <mcdt/estimation/decelerating_model.hpp>
 #include <mcdt/estimation/pose_bias.hpp>
 #include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
@@ -73,8 +82,10 @@ class SpbcNode : public Node {
     std::uint64_t no_track = 0;         ///< chosen track missing or not initialized: no update
     std::uint64_t invalid = 0;          ///< NaN / non-PSD measurement or track: never used
     std::uint64_t foreign = 0;          ///< messages of another robot: refused
-    /// Sums over the accepted updates: the diagonal of the pseudo-measurement noise
-    /// R_z + P_pp (m^2), the diagonal of its inverse (information, 1/m^2) and the NIS;
+    std::uint64_t box_updates = 0;      ///< updates in image space (update_space: image)
+    std::uint64_t without_box = 0;      ///< update_space image, but the measurement had no box: world used
+    /// Sums over the accepted updates: the diagonal of the world pseudo-measurement noise
+    /// R_z + P_pp (m^2, also for image-space updates), the diagonal of its inverse (information, 1/m^2) and the NIS;
     /// divide by `updates` for the means.
     Eigen::Vector3d noise_variance_sum = Eigen::Vector3d::Zero();
     Eigen::Vector3d information_sum = Eigen::Vector3d::Zero();
@@ -96,6 +107,8 @@ class SpbcNode : public Node {
   /// is stepped back linearly).
   Result<estimation::PersonState> track_at(const Track& track, TimeNs capture) const;
 
+  bool use_box(const WorldMeasurement& w) const { return image_space_ && w.box.has_value(); }
+
   std::string name_;
   std::uint32_t robot_id_ = 0;
   estimation::PoseBiasFilter filter_;
@@ -104,9 +117,12 @@ class SpbcNode : public Node {
   Residual residual_ = Residual::kAuto;
   bool seen_reference_ = false;
   bool corrected_ = true;
+  bool image_space_ = false;
   bool started_ = false;
   TimeNs epoch_ = 0;
   Eigen::Vector3d published_ = Eigen::Vector3d::Zero();
+  std::optional<geometry::Pose> previous_pose_;  ///< own corrected pose of the previous message
+  TimeNs previous_pose_time_ = 0;
   Stats stats_;
 };
 

@@ -41,12 +41,16 @@ NodeDescriptor BoxToWorldNode::describe() {
       .param(ParamSpec{"class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
                        "only boxes of this class id are used (-1: any)"})
       .param(param_double("max_pose_gap_ms", 100.0, 0.0, 1e6,
-                 "a frame is projected only with a pose within this time of its capture time, ms"));
+                 "a frame is projected only with a pose within this time of its capture time, ms"))
+      .param(param_bool("attach_box", true,
+                        "send each measurement's box, camera and pose along, for trackers and spbc that update "
+                        "in image space (update_space: image); false sends z and Q only"));
 }
 
 Status BoxToWorldNode::open(const Params& p, const NodeContext& context) {
   name_ = context.node_name;
   robot_id_ = context.robot_id;
+  attach_box_ = p.get<bool>("attach_box");
   height_.mean = p.get<double>("person_height_mean");
   height_.stddev = p.get<double>("person_height_stddev");
   noise_.rel_var_top = p.get<double>("edge_rel_var_top");
@@ -125,6 +129,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
   }
   const geometry::CameraIntrinsics& K = camera->intrinsics;
   PoseWithCovariance pose = *pose_in;
+  Eigen::Matrix3d applied_offset_cov = Eigen::Matrix3d::Zero();
   if (const BiasEstimate* bias = ctx.get<BiasEstimate>("bias")) {
     if (!bias->offset.allFinite()) {
       return reject_frame(ctx, "bad_bias", "bias offset has a NaN/inf entry");
@@ -134,6 +139,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
     }
     pose.pose.position -= bias->offset;  // true = reported - offset
     pose.covariance.topLeftCorner<3, 3>() += bias->covariance;
+    applied_offset_cov = bias->covariance;
   }
   if ((det->image_width > 0 && det->image_width != K.width) ||
       (det->image_height > 0 && det->image_height != K.height)) {
@@ -182,7 +188,11 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
       reject_box("no_solution", m.status().message());
       continue;
     }
-    out.measurements.push_back(WorldMeasurement{m->z, m->Q, b.score});
+    WorldMeasurement wmeas{m->z, m->Q, b.score, std::nullopt};
+    if (attach_box_) {
+      wmeas.box = geometry::BoxObservation{box, var, K, camera->mount, pose, height_, std::nullopt, applied_offset_cov};
+    }
+    out.measurements.push_back(std::move(wmeas));
   }
   if (candidates > 0 && out.measurements.empty()) {
     ++stats_.frames_rejected;

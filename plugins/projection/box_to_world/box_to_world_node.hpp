@@ -19,6 +19,10 @@
 // the position block (true = reported - offset); WorldMeasurements::robot_pose is that
 // corrected pose.
 //
+// With `attach_box: true` (default) each measurement also carries its box, edge
+// variances, camera, corrected pose and height prior (WorldMeasurement::box), so trackers
+// and spbc with `update_space: image` can update where the detector noise is Gaussian.
+//
 // Bad input is never published: a bad box (NaN, zero size, outside the image, no
 // solution) is dropped with its reason and counted; a bad or missing pose / camera /
 // bias rejects the whole frame (did_not_run with the reason, counted). An empty box
@@ -76,6 +80,7 @@ class BoxToWorldNode : public Node {
   std::string name_;
   std::uint32_t robot_id_ = 0;
   geometry::PersonHeightPrior height_;
+  bool attach_box_ = true;
   geometry::EdgeNoiseModel noise_;
   geometry::BoxToWorldOptions options_;
   double min_score_ = 0;

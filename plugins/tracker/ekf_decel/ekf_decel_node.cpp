@@ -61,6 +61,9 @@ NodeDescriptor EkfDecelNode::describe() {
       .param(param_bool("depth_rescale", false,
                         "scale each measurement's covariance to the predicted depth (removes the bias toward the "
                         "camera of depth-dependent weights; makes late-measurement re-filtering approximate)"))
+      .param(ParamSpec{"update_space", ParamType::kString, std::string("world"), {}, {}, {"world", "image"}, {},
+                       "update with z and Q (world) or with the measurement's box in pixels by an iterated EKF "
+                       "(image; needs box_to_world's attach_box)"})
       .param(param_double("reset_gap_s", 10.0, 0.01, 1e9, "a message this much newer than the track restarts it, s"))
       .param(param_double("backward_jump_s", 1.0, 0.0, 1e9,
                  "a message older than the cache by more than this (a clock jump) restarts the track, s"))
@@ -90,13 +93,30 @@ Status EkfDecelNode::open(const Params& p, const NodeContext& context) {
   init_inflation_ = p.get<double>("init_inflation");
   confirm_count_ = std::size_t(p.get<std::int64_t>("confirm_count"));
   depth_rescale_ = p.get<bool>("depth_rescale");
+  filter_options_.box_updates = p.get<std::string>("update_space") == "image";
   reset_gap_ = p.get<double>("reset_gap_s");
   backward_jump_ = p.get<double>("backward_jump_s");
   reinit_after_ = std::size_t(p.get<std::int64_t>("reinit_after_rejections"));
   filter_.reset();
+  box_updates_past_ = box_fallbacks_past_ = 0;
   epoch_set_ = false;
   stats_ = {};
   return OkStatus();
+}
+
+void EkfDecelNode::retire_filter() {
+  if (!filter_) return;
+  box_updates_past_ += filter_->box_updates();
+  box_fallbacks_past_ += filter_->box_fallbacks();
+  filter_.reset();
+}
+
+std::size_t EkfDecelNode::box_updates() const {
+  return box_updates_past_ + (filter_ ? filter_->box_updates() : 0);
+}
+
+std::size_t EkfDecelNode::box_fallbacks() const {
+  return box_fallbacks_past_ + (filter_ ? filter_->box_fallbacks() : 0);
 }
 
 std::size_t EkfDecelNode::accepted_updates() const {
@@ -109,6 +129,7 @@ void EkfDecelNode::start(const PositionMeasurement& m) {
   PersonState s = model_.initial_state(m.z, m.time);
   const Eigen::Matrix3d D = s.covariance.topLeftCorner<3, 3>();
   s.covariance.topLeftCorner<3, 3>() = upper_bound(D, init_inflation_ * m.R);
+  retire_filter();
   filter_.emplace(model_, s, filter_options_);
   cached_times_.clear();
   base_time_ = m.time;
@@ -207,7 +228,14 @@ Status EkfDecelNode::process(ProcessContext& ctx) {
       stats_.last_reason = invalid_reason;
       continue;
     }
-    cands.push_back(PositionMeasurement{t, w.z, w.covariance, int(wm->robot_id)});
+    cands.push_back(PositionMeasurement{t, w.z, w.covariance, int(wm->robot_id), std::nullopt});
+    if (filter_options_.box_updates) {
+      if (w.box) {
+        cands.back().box = w.box;
+      } else {
+        ++stats_.without_box;
+      }
+    }
     scores.push_back(w.score);
   }
   if (!wm->measurements.empty() && cands.empty()) {
@@ -219,7 +247,7 @@ Status EkfDecelNode::process(ProcessContext& ctx) {
     if (filter_ && t - filter_->latest().time > reset_gap_) {
       ++stats_.resets_gap;
       stats_.last_reason = "track restarted after a gap of " + std::to_string(t - filter_->latest().time) + " s";
-      filter_.reset();
+      retire_filter();
     }
     if (!filter_) {
       const std::size_t best = std::size_t(std::max_element(scores.begin(), scores.end()) - scores.begin());
@@ -299,14 +327,20 @@ void EkfDecelNode::close() {
   mcdt::logf(mcdt::LogLevel::kInfo,
                "%s: ekf_decel: %llu messages, %llu measurements, %llu invalid, %llu fused, %llu gated out, "
                "%llu nn-discarded, %llu reordered, %llu too old, %llu rebuilt, %llu starts "
-               "(resets: %llu gap, %llu backward, %llu rejections)\n",
+               "(resets: %llu gap, %llu backward, %llu rejections)%s\n",
                name_.c_str(), (unsigned long long)stats_.messages, (unsigned long long)stats_.measurements,
                (unsigned long long)stats_.invalid, (unsigned long long)stats_.fused,
                (unsigned long long)stats_.gated_out, (unsigned long long)stats_.nn_discarded,
                (unsigned long long)stats_.reordered, (unsigned long long)stats_.dropped_too_old,
                (unsigned long long)stats_.rebuilt, (unsigned long long)stats_.starts,
                (unsigned long long)stats_.resets_gap, (unsigned long long)stats_.resets_backward,
-               (unsigned long long)stats_.resets_rejections);
+               (unsigned long long)stats_.resets_rejections,
+               filter_options_.box_updates
+                   ? ("; image space: " + std::to_string(box_updates()) + " box updates, " +
+                      std::to_string(box_fallbacks()) + " fell back to z, " + std::to_string(stats_.without_box) +
+                      " without a box")
+                         .c_str()
+                   : "");
 }
 
 }  // namespace mcdt::nodes

@@ -25,6 +25,15 @@
 //     backwards capture-time jump beyond the cache by more than `backward_jump_s`, and
 //     after `reinit_after_rejections` consecutive gated-out measurements (re-start from
 //     the newest).
+//   - `update_space`: world (default) updates with each measurement's z and Q, the
+//     paper's converted measurement; image updates with its box (WorldMeasurement::box,
+//     box_to_world's attach_box) by an iterated EKF in pixels, where the detector noise
+//     is Gaussian (estimation/box_update.hpp; docs/math.md "Image-space updates"): no
+//     depth bias from the 1/height conversion (linearised at the reported pose: for the
+//     tracker that measured better than at the robot's previous pose, unlike for spbc).
+//     Measurements without a box, and boxes the
+//     state does not project into, use z and Q (counted). The start and the
+//     nearest-neighbour choice use z and Q in both.
 //   - Invalid measurements (NaN/inf z, Q not positive definite) are counted and never
 //     fused; a message with nothing valid is did_not_run with the reason.
 //   - Output: the state predicted to max(newest fused time, message capture time);
@@ -65,6 +74,7 @@ class EkfDecelNode : public Node {
     std::uint64_t rebuilt = 0;         ///< young track rebuilt for a measurement older than its start
     std::uint64_t starts = 0;          ///< tracks started (first, and after each reset)
     std::uint64_t resets_gap = 0, resets_backward = 0, resets_rejections = 0;
+    std::uint64_t without_box = 0;     ///< update_space image: measurements that had no box (z, Q used)
     std::string last_reason;           ///< the latest rejection / reset, in words
   };
 
@@ -78,6 +88,10 @@ class EkfDecelNode : public Node {
   bool confirmed() const { return confirmed_; }
   /// Gated updates fused since the track started (the initialiser not included).
   std::size_t accepted_updates() const;
+  /// update_space image: image-space updates, and boxes that fell back to z and Q because
+  /// the state did not project into their camera (re-filtered ones counted again).
+  std::size_t box_updates() const;
+  std::size_t box_fallbacks() const;
 
  private:
   double to_s(TimeNs t) const { return seconds(t - epoch_); }
@@ -86,6 +100,8 @@ class EkfDecelNode : public Node {
   /// Inserts into the filter with the bookkeeping; returns false when dropped.
   void insert(const estimation::PositionMeasurement& m);
   void rebuild(const estimation::PositionMeasurement& m);
+  /// Drops the filter, keeping its box-update counts.
+  void retire_filter();
 
   std::string name_;
   std::uint32_t robot_id_ = 0;
@@ -94,6 +110,7 @@ class EkfDecelNode : public Node {
   double init_inflation_ = 4.0;
   std::size_t confirm_count_ = 2;
   bool depth_rescale_ = false;
+  std::size_t box_updates_past_ = 0, box_fallbacks_past_ = 0;
   double reset_gap_ = 10.0, backward_jump_ = 1.0;
   std::size_t reinit_after_ = 5;
 

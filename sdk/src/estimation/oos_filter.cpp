@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "mcdt/estimation/box_update.hpp"
 #include "mcdt/estimation/covariance.hpp"
 #include "mcdt/estimation/kalman.hpp"
 
@@ -59,7 +60,21 @@ std::size_t OutOfSequenceFilter::gated_out() const {
 Status OutOfSequenceFilter::process(const PersonState& prior, Entry& e) const {
   PersonState s = prior;
   MCDT_RETURN_IF_ERROR(model_.predict(s, e.m.time));
-  auto rep = update_position(s, e.m.z, e.m.R, gate_ ? &*gate_ : nullptr);
+  const ChiSquareGate* gate = gate_ ? &*gate_ : nullptr;
+  Result<UpdateReport<3>> rep = InvalidArgument("no update");
+  if (options_.box_updates && e.m.box) {
+    PersonState b = s;
+    rep = update_with_box(b, *e.m.box, gate);
+    if (rep) {
+      s = b;
+      ++box_updates_;
+    } else if (rep.status().code() == StatusCode::kOutOfRange) {
+      ++box_fallbacks_;  // the state does not project into this camera: use z, R
+      rep = update_position(s, e.m.z, e.m.R, gate);
+    }
+  } else {
+    rep = update_position(s, e.m.z, e.m.R, gate);
+  }
   if (!rep) return rep.status();
   e.accepted = rep->accepted;
   e.posterior = s;

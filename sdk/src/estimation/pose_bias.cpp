@@ -1,6 +1,7 @@
 #include "mcdt/estimation/pose_bias.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "mcdt/estimation/covariance.hpp"
@@ -85,6 +86,73 @@ Result<double> PoseBiasFilter::nis(const Eigen::Vector3d& z, const Eigen::Matrix
   if (!std::isfinite(d2)) {
     return InvalidArgument("PoseBiasFilter: innovation covariance P_oo + P_pp + R_z is not positive definite");
   }
+  return d2;
+}
+
+namespace {
+
+/// The box the offset estimate predicts: the camera moved back by the part of the offset
+/// not yet applied (true = corrected - (o - applied)).
+struct BoxResidual {
+  Eigen::Vector3d innovation;
+  Eigen::Matrix3d H, R;
+};
+
+Result<BoxResidual> box_residual(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
+                                 const Eigen::Matrix3d& P_pp, const Eigen::Vector3d& applied,
+                                 const Eigen::Vector3d& offset) {
+  if (!p.allFinite() || !applied.allFinite()) {
+    return InvalidArgument("PoseBiasFilter: p or the applied offset has a NaN/inf entry");
+  }
+  MCDT_RETURN_IF_ERROR(check_covariance(P_pp, "PoseBiasFilter: reference position covariance P_pp"));
+  geometry::BoxObservation shifted = obs;
+  shifted.pose.pose.position -= offset - applied;
+  if (shifted.linearization_pose) shifted.linearization_pose->position -= offset - applied;
+  geometry::BoxPredictionOptions options;
+  options.pose_noise = geometry::PoseNoise::kWithoutAppliedOffset;
+  options.centroid_covariance = &P_pp;  // the reference's error is nuisance here
+  auto pred = geometry::predict_box(shifted, p, options);
+  if (!pred) return pred.status().with_context("PoseBiasFilter");
+  // h depends on P - camera and camera = corrected - (o - applied): dh/do = dh/dP.
+  BoxResidual r{pred->innovation(), pred->d_centroid, pred->noise};
+  return r;
+}
+
+}  // namespace
+
+Result<UpdateReport<3>> PoseBiasFilter::update_box(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
+                                                   const Eigen::Matrix3d& P_pp, const Eigen::Vector3d& applied,
+                                                   const ChiSquareGate* gate) {
+  // Iterated EKF: a wide prior (the first updates) is relinearised at its own update.
+  const GaussianState<3> prior = state_;
+  GaussianState<3> it = prior;
+  std::optional<UpdateReport<3>> first;
+  for (int i = 0; i < 4; ++i) {
+    auto r = box_residual(obs, p, P_pp, applied, it.mean);
+    if (!r) return r.status();
+    GaussianState<3> next = prior;
+    const Eigen::Vector3d y = r->innovation - r->H * (prior.mean - it.mean);
+    auto rep = ekf_update<3, 3>(next, y, r->R, r->H, first ? nullptr : gate);
+    if (!rep) return rep.status();
+    if (!first) {
+      first = *rep;
+      if (!rep->accepted) return *rep;
+    }
+    const double step = (next.mean - it.mean).norm();
+    it = next;
+    if (step < 1e-4) break;
+  }
+  state_ = it;
+  ++updates_;
+  return *first;
+}
+
+Result<double> PoseBiasFilter::nis_box(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
+                                       const Eigen::Matrix3d& P_pp, const Eigen::Vector3d& applied) const {
+  auto r = box_residual(obs, p, P_pp, applied, state_.mean);
+  if (!r) return r.status();
+  const double d2 = mahalanobis_squared<3>(r->innovation, r->H * state_.covariance * r->H.transpose() + r->R);
+  if (!std::isfinite(d2)) return InvalidArgument("PoseBiasFilter: box innovation covariance is not positive definite");
   return d2;
 }
 

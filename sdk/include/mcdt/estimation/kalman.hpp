@@ -46,23 +46,25 @@ void kalman_predict(GaussianState<N>& s, const typename GaussianState<N>::Matrix
   s.time = t;
 }
 
-/// Generic linear update, Joseph form. `gate` (optional) rejects by NIS.
+/// EKF update from an innovation y (= z - h(x), computed by the caller at the linearisation
+/// point), its noise R and the Jacobian H = dh/dx, Joseph form. `gate` (optional) rejects by
+/// NIS, leaving the state unchanged.
 template <int N, int M>
-Result<UpdateReport<M>> kalman_update(GaussianState<N>& s, const Eigen::Matrix<double, M, 1>& z,
-                                      const Eigen::Matrix<double, M, M>& R,
-                                      const Eigen::Matrix<double, M, N>& H,
-                                      const ChiSquareGate* gate = nullptr) {
-  if (!z.allFinite() || !R.allFinite() || !H.allFinite()) {
-    return InvalidArgument("kalman_update: z, R or H has a NaN/inf entry");
+Result<UpdateReport<M>> ekf_update(GaussianState<N>& s, const Eigen::Matrix<double, M, 1>& innovation,
+                                   const Eigen::Matrix<double, M, M>& R,
+                                   const Eigen::Matrix<double, M, N>& H,
+                                   const ChiSquareGate* gate = nullptr) {
+  if (!innovation.allFinite() || !R.allFinite() || !H.allFinite()) {
+    return InvalidArgument("kalman update: z, R or H has a NaN/inf entry");
   }
   UpdateReport<M> rep;
-  rep.innovation = z - H * s.mean;
+  rep.innovation = innovation;
   const Eigen::Matrix<double, N, M> PHt = s.covariance * H.transpose();
   rep.S = H * PHt + R;
   Eigen::LLT<Eigen::Matrix<double, M, M>> llt(rep.S);
   if (llt.info() != Eigen::Success) {
     return InvalidArgument(
-        "kalman_update: innovation covariance S = H P H^T + R is not positive definite; "
+        "kalman update: innovation covariance S = H P H^T + R is not positive definite; "
         "check that R is a PSD covariance in the units of z");
   }
   rep.nis = rep.innovation.dot(llt.solve(rep.innovation));
@@ -79,6 +81,18 @@ Result<UpdateReport<M>> kalman_update(GaussianState<N>& s, const Eigen::Matrix<d
   MatN P = A * s.covariance * A.transpose() + K * R * K.transpose();
   s.covariance = 0.5 * (P + P.transpose());
   return rep;
+}
+
+/// Generic linear update z = H x + e, Joseph form. `gate` (optional) rejects by NIS.
+template <int N, int M>
+Result<UpdateReport<M>> kalman_update(GaussianState<N>& s, const Eigen::Matrix<double, M, 1>& z,
+                                      const Eigen::Matrix<double, M, M>& R,
+                                      const Eigen::Matrix<double, M, N>& H,
+                                      const ChiSquareGate* gate = nullptr) {
+  if (!z.allFinite() || !H.allFinite()) {
+    return InvalidArgument("kalman_update: z, R or H has a NaN/inf entry");
+  }
+  return ekf_update<N, M>(s, Eigen::Matrix<double, M, 1>(z - H * s.mean), R, H, gate);
 }
 
 /// The person tracker's update with a world position measurement: H = [I_3 0].

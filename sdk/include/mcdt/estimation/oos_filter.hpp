@@ -12,8 +12,8 @@
 /// - The cache keeps `capacity` entries; the oldest falls out and its posterior becomes
 ///   the base state that re-filtering starts from.
 ///
-/// Every measurement is one EKF update (H = [I 0]) with the decelerating model between
-/// them, optionally chi-square gated (rejected ones stay cached, marked, and are
+/// Every measurement is one EKF update (H = [I 0], or the box's iterated EKF with
+/// box_updates) with the decelerating model between them, optionally chi-square gated (rejected ones stay cached, marked, and are
 /// re-gated when re-filtered). Reset policies (gaps, clock jumps) belong to the caller:
 /// call reset().
 ///
@@ -33,22 +33,30 @@
 #include "mcdt/estimation/chi_square.hpp"
 #include "mcdt/estimation/decelerating_model.hpp"
 #include "mcdt/estimation/gaussian_state.hpp"
+#include "mcdt/geometry/box_observation.hpp"
 #include "mcdt/status.hpp"
 
 namespace mcdt::estimation {
 
-/// A world position measurement of the person (the output of geometry::box_to_world).
+/// A world position measurement of the person (the output of geometry::box_to_world),
+/// optionally with the box it came from for an image-space update.
 struct PositionMeasurement {
   double time = 0;  ///< capture time, s
   Eigen::Vector3d z = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   int source = 0;  ///< robot id, for bookkeeping
+  /// The box behind z. With OosFilterOptions::box_updates the filter updates with it
+  /// (estimation/box_update.hpp) instead of z, R.
+  std::optional<geometry::BoxObservation> box;
 };
 
 struct OosFilterOptions {
   std::size_t capacity = 30;  ///< reference: 20-40 entries
   /// Gate probability for chi-square(3) on the NIS; unset = no gating.
   std::optional<double> gate_probability;
+  /// Update with a measurement's box (image space, iterated EKF) where it has one; z, R
+  /// where it has none or the box cannot be predicted from the state (counted).
+  bool box_updates = false;
 };
 
 enum class InsertOutcome {
@@ -81,6 +89,10 @@ class OutOfSequenceFilter {
   std::size_t reordered() const { return reordered_; }
   /// Measurements currently rejected by the gate, plus those evicted while rejected.
   std::size_t gated_out() const;
+  /// Image-space updates done, and boxes that fell back to z, R (not predictable from the
+  /// state, e.g. behind the camera), counting re-filtered ones again.
+  std::size_t box_updates() const { return box_updates_; }
+  std::size_t box_fallbacks() const { return box_fallbacks_; }
 
  private:
   struct Entry {
@@ -96,6 +108,7 @@ class OutOfSequenceFilter {
   PersonState base_;
   std::deque<Entry> entries_;
   std::size_t dropped_ = 0, reordered_ = 0, evicted_rejected_ = 0;
+  mutable std::size_t box_updates_ = 0, box_fallbacks_ = 0;
 };
 
 }  // namespace mcdt::estimation

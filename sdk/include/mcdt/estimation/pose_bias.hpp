@@ -45,6 +45,7 @@
 
 #include "mcdt/estimation/chi_square.hpp"
 #include "mcdt/estimation/kalman.hpp"
+#include "mcdt/geometry/box_observation.hpp"
 #include "mcdt/status.hpp"
 
 namespace mcdt::estimation {
@@ -89,6 +90,25 @@ class PoseBiasFilter {
   Result<double> nis(const Eigen::Vector3d& z, const Eigen::Matrix3d& R_z, const Eigen::Vector3d& p,
                      const Eigen::Matrix3d& P_pp,
                      const Eigen::Vector3d& applied_offset = Eigen::Vector3d::Zero()) const;
+
+  /// The same observation in image space: the own box `obs` (box_to_world's, from the
+  /// pose corrected by `applied_offset`) against the box that p predicts from the camera
+  /// moved back by the offset not yet applied (o - applied_offset):
+  ///
+  ///     y = h(p; camera - (o - applied)) + e,   dh/do = dh/dP,   R = R_box + J P_pp J^T,
+  ///
+  /// R_box without the applied offset's covariance (geometry::PoseNoise). Where the box
+  /// noise is Gaussian this has no depth bias; the 3D residual z - p inherits the 1/height
+  /// conversion's heavy tail and its measurement-dependent weights (docs/math.md).
+  /// OutOfRange when p is not in front of the camera.
+  Result<UpdateReport<3>> update_box(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
+                                     const Eigen::Matrix3d& P_pp,
+                                     const Eigen::Vector3d& applied_offset = Eigen::Vector3d::Zero(),
+                                     const ChiSquareGate* gate = nullptr);
+  /// NIS update_box would see.
+  Result<double> nis_box(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
+                         const Eigen::Matrix3d& P_pp,
+                         const Eigen::Vector3d& applied_offset = Eigen::Vector3d::Zero()) const;
 
   const Eigen::Vector3d& offset() const { return state_.mean; }
   const Eigen::Matrix3d& covariance() const { return state_.covariance; }
