@@ -1,7 +1,6 @@
 #include "mcdt/estimation/pose_bias.hpp"
 
 #include <cmath>
-#include <optional>
 #include <string>
 
 #include "mcdt/estimation/covariance.hpp"
@@ -123,28 +122,15 @@ Result<BoxResidual> box_residual(const geometry::BoxObservation& obs, const Eige
 Result<UpdateReport<3>> PoseBiasFilter::update_box(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
                                                    const Eigen::Matrix3d& P_pp, const Eigen::Vector3d& applied,
                                                    const ChiSquareGate* gate) {
-  // Iterated EKF: a wide prior (the first updates) is relinearised at its own update.
-  const GaussianState<3> prior = state_;
-  GaussianState<3> it = prior;
-  std::optional<UpdateReport<3>> first;
-  for (int i = 0; i < 4; ++i) {
-    auto r = box_residual(obs, p, P_pp, applied, it.mean);
+  // Iterated: a wide prior (the first updates) is relinearised at its own update.
+  auto linearise = [&](const Eigen::Vector3d& o) -> Result<Linearisation<3, 3>> {
+    auto r = box_residual(obs, p, P_pp, applied, o);
     if (!r) return r.status();
-    GaussianState<3> next = prior;
-    const Eigen::Vector3d y = r->innovation - r->H * (prior.mean - it.mean);
-    auto rep = ekf_update<3, 3>(next, y, r->R, r->H, first ? nullptr : gate);
-    if (!rep) return rep.status();
-    if (!first) {
-      first = *rep;
-      if (!rep->accepted) return *rep;
-    }
-    const double step = (next.mean - it.mean).norm();
-    it = next;
-    if (step < 1e-4) break;
-  }
-  state_ = it;
-  ++updates_;
-  return *first;
+    return Linearisation<3, 3>{r->innovation, r->H, r->R};
+  };
+  auto rep = iterated_ekf_update<3, 3>(state_, linearise, gate);
+  if (rep && rep->accepted) ++updates_;
+  return rep;
 }
 
 Result<double> PoseBiasFilter::nis_box(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,

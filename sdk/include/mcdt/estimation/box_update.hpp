@@ -5,13 +5,10 @@
 /// corrected where the detector's noise is Gaussian instead of through the heavy-tailed
 /// 3D point of box_to_world (docs/math.md, "Image-space updates").
 ///
-/// Iterated EKF (Gauss-Newton on the MAP cost): from the prior x0, P,
-///
-///     x_{i+1} = x0 + K_i (y - h(x_i) - H_i (x0 - x_i)),   K_i = P H_i^T (H_i P H_i^T + R_i)^-1,
-///
-/// until the step is below `tolerance` or `max_iterations` are done; the covariance is the
-/// Joseph form at the last linearisation. One iteration is the plain EKF. The gate and the
-/// reported NIS use the prior's linearisation (the innovation a plain EKF would see).
+/// Iterated EKF (estimation::iterated_ekf_update, Gauss-Newton on the MAP cost): from the
+/// prior x0, P,  x_{i+1} = x0 + K_i (y - h(x_i) - H_i (x0 - x_i)),  until the step is below
+/// `tolerance` or `max_iterations` are done; Joseph form at the last linearisation; one
+/// iteration is the plain EKF. The gate and the reported NIS use the prior's linearisation.
 ///
 /// \code
 ///   auto r = estimation::update_with_box(state, observation, &gate);

@@ -16,7 +16,9 @@
 ///   if (!r->accepted) ++gated;       // outside the chi-square gate: s unchanged
 /// \endcode
 
+#include <algorithm>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -81,6 +83,47 @@ Result<UpdateReport<M>> ekf_update(GaussianState<N>& s, const Eigen::Matrix<doub
   MatN P = A * s.covariance * A.transpose() + K * R * K.transpose();
   s.covariance = 0.5 * (P + P.transpose());
   return rep;
+}
+
+/// One linearisation of a measurement function at a state mean: the innovation y - h(x),
+/// the Jacobian H = dh/dx there and the measurement noise R.
+template <int N, int M>
+struct Linearisation {
+  Eigen::Matrix<double, M, 1> innovation;
+  Eigen::Matrix<double, M, N> H;
+  Eigen::Matrix<double, M, M> R;
+};
+
+/// Iterated EKF (Gauss-Newton on the MAP cost): from the prior x0, P,
+///     x_{i+1} = x0 + K_i (y - h(x_i) - H_i (x0 - x_i)),
+/// until the step is below `tolerance` or `max_iterations` are done (1 = plain EKF); the
+/// covariance is the Joseph form at the last linearisation, the gate and the reported NIS
+/// those of the first. `linearise(mean)` returns Result<Linearisation<N, M>>. On failure
+/// or rejection `s` is unchanged.
+template <int N, int M, class Linearise>
+Result<UpdateReport<M>> iterated_ekf_update(GaussianState<N>& s, Linearise&& linearise,
+                                            const ChiSquareGate* gate = nullptr, int max_iterations = 4,
+                                            double tolerance = 1e-4) {
+  const GaussianState<N> prior = s;
+  GaussianState<N> it = prior;
+  std::optional<UpdateReport<M>> first;
+  for (int i = 0; i < std::max(1, max_iterations); ++i) {
+    Result<Linearisation<N, M>> lin = linearise(it.mean);
+    if (!lin) return lin.status();
+    const Eigen::Matrix<double, M, 1> y = lin->innovation - lin->H * (prior.mean - it.mean);
+    GaussianState<N> next = prior;
+    auto rep = ekf_update<N, M>(next, y, lin->R, lin->H, first ? nullptr : gate);
+    if (!rep) return rep.status();
+    if (!first) {
+      first = *rep;
+      if (!rep->accepted) return *rep;
+    }
+    const double step = (next.mean - it.mean).norm();
+    it = next;
+    if (step < tolerance) break;
+  }
+  s = it;
+  return *first;
 }
 
 /// Generic linear update z = H x + e, Joseph form. `gate` (optional) rejects by NIS.
