@@ -212,6 +212,33 @@ void BM_CropActive_Area(benchmark::State& s) { crop(s, vision::Interpolation::kA
 void BM_CropActive_PyrLinear(benchmark::State& s) { crop(s, vision::Interpolation::kPyrLinear, false); }
 void BM_CropWhole_Linear(benchmark::State& s) { crop(s, vision::Interpolation::kLinear, true); }
 void BM_CropWhole_Area(benchmark::State& s) { crop(s, vision::Interpolation::kArea, true); }
+// A sampler whose cost follows only the output: cv::remap with the ROI's bilinear maps
+// (built per frame, as a changing ROI needs), 4 taps per output pixel at INTER_LINEAR's
+// sample centres. Measures what a scale-flat alternative to cv::resize costs.
+void BM_CropActive_Remap(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const cv::Mat& img = frame(int(state.range(0)));
+  const RegionOfInterest roi = active_roi(img);
+  const cv::Rect r(int(roi.x), int(roi.y), int(roi.width), int(roi.height));
+  cv::Mat mx(300, 300, CV_32FC1), my(300, 300, CV_32FC1), m1, m2, out(300, 300, CV_8UC3);
+  for (auto _ : state) {
+    const float sx = float(r.width) / 300.f, sy = float(r.height) / 300.f;
+    for (int y = 0; y < 300; ++y) {
+      float* px = mx.ptr<float>(y);
+      float* py = my.ptr<float>(y);
+      for (int x = 0; x < 300; ++x) {
+        px[x] = (x + 0.5f) * sx - 0.5f;
+        py[x] = (y + 0.5f) * sy - 0.5f;
+      }
+    }
+    cv::convertMaps(mx, my, m1, m2, CV_16SC2);
+    cv::remap(img(r), out, m1, m2, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.counters["src_kpx"] = roi.width * roi.height / 1e3;
+  state.SetLabel(std::to_string(img.cols) + "x" + std::to_string(img.rows));
+}
+BENCHMARK(BM_CropActive_Remap)->Apply(Args)->MinTime(0.2);
 BENCHMARK(BM_CropActive_Linear)->Apply(Args)->MinTime(0.2);
 BENCHMARK(BM_CropActive_Nearest)->Apply(Args)->MinTime(0.2);
 BENCHMARK(BM_CropActive_Area)->Apply(Args)->MinTime(0.2);
