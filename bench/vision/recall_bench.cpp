@@ -44,37 +44,19 @@
 #include <mcdt/vision/roi_crop.hpp>
 #include <mcdt/vision/tiling.hpp>
 
-#include "hog_people.hpp"
+#include "rendered_shots.hpp"
 
 namespace {
 
 using namespace mcdt;
+using benchvision::Hog;
+using benchvision::reference_camera;
 
 double cpu_now() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
-
-geometry::CameraIntrinsics camera(int w, int h) {
-  geometry::CameraIntrinsics K;
-  K.width = w;
-  K.height = h;
-  K.fx = K.fy = 1470.33 * w / 2040.0;
-  K.cx = 0.5 * w - 0.5;
-  K.cy = 0.5 * h - 0.5;
-  return K;
-}
-
-class Hog : public vision::HogPeople {
- public:
-  explicit Hog(int input_height) {
-    Params p;
-    for (const ParamSpec& s : vision::HogPeople::params()) p.set(s.name, *s.default_value);
-    p.set("input_height", std::int64_t{input_height});
-    (void)open(p, {});
-  }
-};
 
 struct Tally {
   int hits = 0, frames = 0, fps = 0;
@@ -110,23 +92,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::string vtest = vision::find_vtest_avi();
-  if (vtest.empty()) {
+  const std::vector<vision::SceneRenderer> renderers = benchvision::vtest_renderers();
+  if (renderers.empty()) {
     std::printf("SKIP: vtest.avi not found (apt install opencv-doc): no person HOG can recognise\n");
     return 0;
-  }
-  std::vector<vision::SceneRenderer> renderers;
-  for (auto sp : {vision::PersonSprite::kVtest0, vision::PersonSprite::kVtest1}) {
-    vision::SceneRenderer::Options o;
-    o.ground.seed = 11;
-    o.sprite = sp;
-    o.vtest_path = vtest;
-    auto r = vision::SceneRenderer::create(o);
-    if (!r) {
-      std::fprintf(stderr, "%s\n", r.status().to_string().c_str());
-      return 1;
-    }
-    renderers.push_back(std::move(*r));
   }
   const cv::Size sizes[] = {{2040, 1086}, {3840, 2160}};
   const double dists[] = {8, 12, 16, 24, 32, 40};
@@ -137,42 +106,22 @@ int main(int argc, char** argv) {
   const vision::TilingOptions tiling{int(std::lround(input_height * 4.0 / 3.0)), input_height, 0.2};
 
   for (int si = 0; si < 2; ++si) {
-    const auto K = camera(sizes[si].width, sizes[si].height);
+    const auto K = reference_camera(sizes[si].width, sizes[si].height);
     auto tiles = vision::tile_image(K.width, K.height, tiling);
     for (int di = 0; di < 6; ++di) {
       const double d = dists[di];
       for (int i = 0; i < shots; ++i) {
-        // Shot i: bearing, ground place, height, aim jitter, sprite.
-        const double yaw = 2 * M_PI * i / shots + 0.1 * std::sin(7.0 * i);
-        const double height = 1.60 + 0.25 * std::fmod(0.37 * i + 0.11 * di, 1.0);
-        const Eigen::Vector3d feet(17.3 + 3.1 * i, -11.7 + 1.9 * i, 0);
-        const Eigen::Vector3d dir(std::cos(yaw), std::sin(yaw), 0);
-        geometry::Pose pose;
-        pose.position = feet - d * dir;
-        pose.position.z() = 8;
-        const double jitter_yaw = 0.08 * std::sin(3.3 * i + di), jitter_pitch = 0.04 * std::cos(2.1 * i + di);
-        pose.rpy = {0, 0, yaw + jitter_yaw};
-        const auto mount = geometry::CameraMount::pitched_down(
-            std::atan2(8.0 - height / 2, d) + jitter_pitch, Eigen::Vector3d::Zero());
-        const vision::SceneRenderer& rend = renderers[i % 2];
-        vision::RenderPerson person{feet, height};
-        cv::setNumThreads(-1);
-        auto img = rend.render(K, pose, mount, &person);
-        cv::setNumThreads(1);
-        if (!img || !img->person_drawn) {
+        auto shot = benchvision::render_shot(renderers, K, d, i, shots, di);
+        if (!shot) {
           std::fprintf(stderr, "render failed at %g m shot %d\n", d, i);
           return 1;
         }
+        const vision::RenderResult* img = &shot->frame;
+        const geometry::Pose& pose = shot->pose;
+        const geometry::CameraMount& mount = shot->mount;
+        const Eigen::Vector3d& centroid = shot->centroid;
         render_ms[{si, di}] += img->render_ms / shots;
-        // True box as sim_world: head/feet rows, shoulders side-on.
-        const Eigen::Vector3d cam = geometry::camera_in_world(pose, mount).t;
-        const Eigen::Vector3d centroid = feet + Eigen::Vector3d(0, 0, height / 2);
-        Eigen::Vector3d side(-(centroid.y() - cam.y()), centroid.x() - cam.x(), 0);
-        side.normalize();
-        auto pl = geometry::project_world_point(K, pose, mount, centroid + side * 0.225);
-        auto pr = geometry::project_world_point(K, pose, mount, centroid - side * 0.225);
-        const double hw = 0.5 * std::abs(pl->pixel.x() - pr->pixel.x());
-        const Box truth{img->centre_u - hw, img->head_v, img->centre_u + hw, img->feet_v};
+        const Box truth = shot->truth;
         const double h_px = truth.height();
         person_px[{si, di}] += h_px / shots;
         if (!dump.empty() && i == 0)
@@ -220,7 +169,7 @@ int main(int argc, char** argv) {
   double tiled_full_ms[2] = {0, 0};
   int tiled_full_calls[2] = {0, 0};
   for (int si = 0; si < 2; ++si) {
-    const auto K = camera(sizes[si].width, sizes[si].height);
+    const auto K = reference_camera(sizes[si].width, sizes[si].height);
     auto tiles = vision::tile_image(K.width, K.height, tiling);
     std::vector<RegionOfInterest> regions = *tiles;
     regions.push_back(vision::whole_image_roi({K.width, K.height}));
