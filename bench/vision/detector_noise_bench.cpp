@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
     std::printf("| %.2f - %.2f | %zu | %.5f | %.5f | %.5f | %.5f | |\n", bins[b], bins[b + 1], m->matched,
                 m->top.variance, m->bottom.variance, m->left.variance, m->right.variance);
   }
-  std::printf("\n```yaml\n%s%s```\n", eval::to_box_to_world_yaml(*model).c_str(),
-              eval::to_box_to_world_yaml(*model, true).c_str());
+  std::printf("\n```yaml\n%s%s%s```\n", eval::to_box_to_world_yaml(*model).c_str(),
+              eval::to_box_to_world_yaml(*model, eval::NoiseFit::kRobust).c_str(),
+              eval::to_box_to_world_yaml(*model, eval::NoiseFit::kRoiPlusBox).c_str());
   return 0;
 }

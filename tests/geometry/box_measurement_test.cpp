@@ -370,6 +370,14 @@ TEST(BoxToWorld, EdgeVariancesFromRoiAndTruncation) {
   EXPECT_DOUBLE_EQ(v.left, 0.0039 * 400 * 400);
   EXPECT_DOUBLE_EQ(v.right, 0.0035 * 400 * 400);
   EXPECT_FALSE(v.top_truncated || v.bottom_truncated || v.left_truncated || v.right_truncated);
+  // A person-relative term adds (box side)^2 times its factor; truncated edges keep (ROI side)^2 / 4.
+  EdgeNoiseModel person_relative;
+  person_relative.box_rel_var_top = 0.002;
+  person_relative.box_rel_var_right = 0.01;
+  v = edge_variances(inside, roi, person_relative);
+  EXPECT_DOUBLE_EQ(v.top, 0.0014 * 300 * 300 + 0.002 * 200 * 200);
+  EXPECT_DOUBLE_EQ(v.bottom, 0.0045 * 300 * 300);
+  EXPECT_DOUBLE_EQ(v.right, 0.0035 * 400 * 400 + 0.01 * 60 * 60);
   const BoundingBox cut{200.5, 500, 100, 260};  // touches the top and left borders
   v = edge_variances(cut, roi);
   EXPECT_TRUE(v.top_truncated && v.bottom_truncated && v.left_truncated);

@@ -83,6 +83,14 @@ TEST(DetectorNoise, RecoversSimSsdTableOneVariancesAndFalsePositiveRate) {
     EXPECT_NEAR(e->robust_variance / var, 1.0, 0.08);  // MAD: ~2.3 % standard error
     EXPECT_NEAR(e->mean, 0.0, 4 * std::sqrt(var / double(e->count)));
   }
+  // sim_ssd's noise is ROI-relative: the two-term fit puts (nearly) all of it there. Only
+  // checked on top and bottom: with relative heights 0.4-0.6 only, the split is weakly
+  // identified (the two regressors are nearly proportional; the 0.2-0.9 spread of the next
+  // test separates them), and left/right see box widths of 0.3-0.45 ROI widths.
+  for (const auto& [e, var] : {edges[0], edges[1]}) {
+    EXPECT_NEAR(e->roi_part / var, 1.0, 0.15);
+    EXPECT_LT(e->box_part * 0.16, 0.15 * var);  // (box / ROI side)^2 >= 0.16 here
+  }
   // Poisson false positives at 0.02 per frame (the default), plus the person's own boxes
   // that the noise pushed below the IoU match (at most the unmatched frames): 4 sd.
   const double fp = m->false_positives_per_frame(), sd = 4 * std::sqrt(0.02 / 20000.0);
@@ -113,6 +121,37 @@ TEST(DetectorNoise, RecoversTheDetectionChancePerRelativeHeight) {
     EXPECT_NEAR(b.chance(), expect, 4 * sd + 1e-3) << "bin " << b.lo << " - " << b.hi;
   }
   EXPECT_EQ(m->false_positives, 0u);
+}
+
+// A person-relative detector: each edge's error is N(0, a R^2 + b B^2) with R the ROI side
+// and B the true box side, over relative heights 0.2-0.9. The two-term fit recovers a, b.
+TEST(DetectorNoise, TwoTermFitSeparatesRoiAndPersonRelativeNoise) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::normal_distribution<double> n(0, 1);
+  const double a = 0.0002, b = 0.0016;  // b: 4 % of the box height, sd
+  std::vector<NoiseSample> samples;
+  for (int i = 0; i < 40000; ++i) {
+    const double roi_h = 300 + 500 * U(rng), roi_w = roi_h * 4 / 3;
+    const RegionOfInterest roi{100, 50, roi_w, roi_h, RegionOfInterest::Origin::kTrack};
+    const double h = roi_h * (0.2 + 0.7 * U(rng)), w = 0.6 * roi_w * (0.2 + 0.7 * U(rng));
+    const double cu = roi.x + roi_w / 2, cv = roi.y + roi_h / 2;
+    NoiseSample s;
+    s.roi = roi;
+    s.truth = Box{cu - w / 2, cv - h / 2, cu + w / 2, cv + h / 2, 1.f, 15};
+    auto e = [&](double R, double B) { return std::sqrt(a * R * R + b * B * B) * n(rng); };
+    s.detections = {Box{s.truth.left + e(roi_w, w), s.truth.top + e(roi_h, h), s.truth.right + e(roi_w, w),
+                        s.truth.bottom + e(roi_h, h), 0.9f, 15}};
+    samples.push_back(std::move(s));
+  }
+  auto m = mcdt::eval::characterize_detector(samples);
+  ASSERT_TRUE(m.ok());
+  for (const mcdt::eval::EdgeNoise* e : {&m->top, &m->bottom, &m->left, &m->right}) {
+    EXPECT_NEAR(e->roi_part, a, 0.15 * a);
+    EXPECT_NEAR(e->box_part, b, 0.1 * b);
+  }
+  const std::string yaml = mcdt::eval::to_box_to_world_yaml(*m, mcdt::eval::NoiseFit::kRoiPlusBox);
+  EXPECT_NE(yaml.find("edge_box_rel_var_top: 0.001"), std::string::npos) << yaml;
 }
 
 TEST(DetectorNoise, TruncatedEdgesAreNotCountedAndBadInputIsNamed) {

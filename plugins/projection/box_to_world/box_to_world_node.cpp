@@ -30,6 +30,11 @@ NodeDescriptor BoxToWorldNode::describe() {
       .param(param_double("edge_rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance relative to the ROI height^2"))
       .param(param_double("edge_rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance relative to the ROI width^2"))
       .param(param_double("edge_rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance relative to the ROI width^2"))
+      .param(param_double("edge_box_rel_var_top", 0.0, 0.0, 1.0,
+                          "top-edge variance relative to the BOX height^2, added (person-relative detectors)"))
+      .param(param_double("edge_box_rel_var_bottom", 0.0, 0.0, 1.0, "bottom-edge variance relative to the box height^2, added"))
+      .param(param_double("edge_box_rel_var_left", 0.0, 0.0, 1.0, "left-edge variance relative to the box width^2, added"))
+      .param(param_double("edge_box_rel_var_right", 0.0, 0.0, 1.0, "right-edge variance relative to the box width^2, added"))
       .param(param_double("truncation_tolerance_px", 1.0, 0.0, 100.0,
                  "an edge this close to the ROI border is truncated: variance (ROI side)^2/4, px"))
       .param(ParamSpec{"propagation", ParamType::kString, std::string("unscented"), {}, {},
@@ -58,6 +63,10 @@ Status BoxToWorldNode::open(const Params& p, const NodeContext& context) {
   noise_.rel_var_left = p.get<double>("edge_rel_var_left");
   noise_.rel_var_right = p.get<double>("edge_rel_var_right");
   noise_.truncation_tolerance_px = p.get<double>("truncation_tolerance_px");
+  noise_.box_rel_var_top = p.get<double>("edge_box_rel_var_top");
+  noise_.box_rel_var_bottom = p.get<double>("edge_box_rel_var_bottom");
+  noise_.box_rel_var_left = p.get<double>("edge_box_rel_var_left");
+  noise_.box_rel_var_right = p.get<double>("edge_box_rel_var_right");
   options_.propagation = p.get<std::string>("propagation") == "first_order"
                              ? geometry::Propagation::kFirstOrder
                              : geometry::Propagation::kUnscented;

@@ -14,7 +14,41 @@ bool finite_box(const Box& b) {
   return std::isfinite(b.left) && std::isfinite(b.top) && std::isfinite(b.right) && std::isfinite(b.bottom);
 }
 
-EdgeNoise summarise(std::vector<double> e) {
+/// One edge error: relative to the ROI side R, with the true box side B.
+struct EdgeError {
+  double rel, roi_side, box_side;
+};
+
+/// Least squares e^2 ~ a R^2 + b B^2 with a, b >= 0 (e about the mean, in px).
+void fit_two_terms(const std::vector<EdgeError>& errors, double mean, EdgeNoise* n) {
+  double s11 = 0, s12 = 0, s22 = 0, t1 = 0, t2 = 0;
+  for (const EdgeError& x : errors) {
+    const double e = (x.rel - mean) * x.roi_side, y = e * e;
+    const double r = x.roi_side * x.roi_side, b = x.box_side * x.box_side;
+    s11 += r * r, s12 += r * b, s22 += b * b, t1 += r * y, t2 += b * y;
+  }
+  const double det = s11 * s22 - s12 * s12;
+  double a = det > 0 ? (t1 * s22 - t2 * s12) / det : 0, b = det > 0 ? (s11 * t2 - s12 * t1) / det : 0;
+  if (!(det > 0) || a < 0 || b < 0) {
+    // On the boundary: the better of the one-term fits.
+    const double a_only = s11 > 0 ? std::max(0.0, t1 / s11) : 0, b_only = s22 > 0 ? std::max(0.0, t2 / s22) : 0;
+    double ra = 0, rb = 0;
+    for (const EdgeError& x : errors) {
+      const double e = (x.rel - mean) * x.roi_side, y = e * e;
+      ra += std::pow(y - a_only * x.roi_side * x.roi_side, 2);
+      rb += std::pow(y - b_only * x.box_side * x.box_side, 2);
+    }
+    a = ra <= rb ? a_only : 0;
+    b = ra <= rb ? 0 : b_only;
+  }
+  n->roi_part = a;
+  n->box_part = b;
+}
+
+EdgeNoise summarise(const std::vector<EdgeError>& errors) {
+  std::vector<double> e;
+  e.reserve(errors.size());
+  for (const EdgeError& x : errors) e.push_back(x.rel);
   EdgeNoise n;
   n.count = e.size();
   if (e.empty()) return n;
@@ -35,6 +69,7 @@ EdgeNoise summarise(std::vector<double> e) {
   for (double& v : e) v = std::abs(v - med);
   const double mad = 1.4826 * median(e);
   n.robust_variance = mad * mad;
+  fit_two_terms(errors, n.mean, &n);
   return n;
 }
 
@@ -59,7 +94,7 @@ Result<DetectorNoiseModel> characterize_detector(const std::vector<NoiseSample>&
   for (std::size_t i = 0; i + 1 < o.relative_height_bins.size(); ++i) {
     model.chance.push_back({o.relative_height_bins[i], o.relative_height_bins[i + 1], 0, 0});
   }
-  std::vector<double> top, bottom, left, right;
+  std::vector<EdgeError> top, bottom, left, right;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const NoiseSample& s = samples[k];
     const std::string where = "characterize_detector: sample " + std::to_string(k) + ": ";
@@ -98,15 +133,16 @@ Result<DetectorNoiseModel> characterize_detector(const std::vector<NoiseSample>&
     ++model.matched;
     const Box& d = s.detections[best];
     const double tol = o.truncation_tolerance_px;
-    if (s.truth.top > r.y + tol) top.push_back((d.top - s.truth.top) / r.height);
-    if (s.truth.bottom < r.y + r.height - tol) bottom.push_back((d.bottom - s.truth.bottom) / r.height);
-    if (s.truth.left > r.x + tol) left.push_back((d.left - s.truth.left) / r.width);
-    if (s.truth.right < r.x + r.width - tol) right.push_back((d.right - s.truth.right) / r.width);
+    const double th = s.truth.height(), tw = s.truth.width();
+    if (s.truth.top > r.y + tol) top.push_back({(d.top - s.truth.top) / r.height, r.height, th});
+    if (s.truth.bottom < r.y + r.height - tol) bottom.push_back({(d.bottom - s.truth.bottom) / r.height, r.height, th});
+    if (s.truth.left > r.x + tol) left.push_back({(d.left - s.truth.left) / r.width, r.width, tw});
+    if (s.truth.right < r.x + r.width - tol) right.push_back({(d.right - s.truth.right) / r.width, r.width, tw});
   }
-  model.top = summarise(std::move(top));
-  model.bottom = summarise(std::move(bottom));
-  model.left = summarise(std::move(left));
-  model.right = summarise(std::move(right));
+  model.top = summarise(top);
+  model.bottom = summarise(bottom);
+  model.left = summarise(left);
+  model.right = summarise(right);
   return model;
 }
 
@@ -116,12 +152,13 @@ std::string to_markdown(const DetectorNoiseModel& m) {
   std::snprintf(line, sizeof line, "%zu frames, %zu matched, %.3f false positives per frame\n\n", m.frames,
                 m.matched, m.false_positives_per_frame());
   out += line;
-  out += "| edge | variance (of ROI side^2) | robust variance | mean (bias, of ROI side) | n |\n|---|---|---|---|---|\n";
+  out += "| edge | variance (of ROI side^2) | robust variance | mean (bias, of ROI side) | two-term fit: ROI part + box part "
+         "(of box side^2) | n |\n|---|---|---|---|---|---|\n";
   const std::pair<const char*, const EdgeNoise*> edges[] = {
       {"top", &m.top}, {"bottom", &m.bottom}, {"left", &m.left}, {"right", &m.right}};
   for (const auto& [name, e] : edges) {
-    std::snprintf(line, sizeof line, "| %s | %.5f | %.5f | %+.4f | %zu |\n", name, e->variance, e->robust_variance,
-                  e->mean, e->count);
+    std::snprintf(line, sizeof line, "| %s | %.5f | %.5f | %+.4f | %.5f + %.5f | %zu |\n", name, e->variance,
+                  e->robust_variance, e->mean, e->roi_part, e->box_part, e->count);
     out += line;
   }
   out += "\n| relative height | trials | detection chance |\n|---|---|---|\n";
@@ -133,9 +170,20 @@ std::string to_markdown(const DetectorNoiseModel& m) {
   return out;
 }
 
-std::string to_box_to_world_yaml(const DetectorNoiseModel& m, bool robust) {
+std::string to_box_to_world_yaml(const DetectorNoiseModel& m, NoiseFit fit) {
+  char buf[640];
+  if (fit == NoiseFit::kRoiPlusBox) {
+    std::snprintf(buf, sizeof buf,
+                  "# box_to_world edge noise, measured (%zu matched boxes, two-term fit)\n"
+                  "params: {edge_rel_var_top: %.5f, edge_rel_var_bottom: %.5f, edge_rel_var_left: %.5f, "
+                  "edge_rel_var_right: %.5f,\n         edge_box_rel_var_top: %.5f, edge_box_rel_var_bottom: %.5f, "
+                  "edge_box_rel_var_left: %.5f, edge_box_rel_var_right: %.5f}\n",
+                  m.matched, m.top.roi_part, m.bottom.roi_part, m.left.roi_part, m.right.roi_part, m.top.box_part,
+                  m.bottom.box_part, m.left.box_part, m.right.box_part);
+    return buf;
+  }
+  const bool robust = fit == NoiseFit::kRobust;
   auto v = [&](const EdgeNoise& e) { return robust ? e.robust_variance : e.variance; };
-  char buf[512];
   std::snprintf(buf, sizeof buf,
                 "# box_to_world edge noise, measured (%zu matched boxes%s)\n"
                 "params: {edge_rel_var_top: %.5f, edge_rel_var_bottom: %.5f, edge_rel_var_left: %.5f, "

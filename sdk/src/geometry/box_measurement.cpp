@@ -57,10 +57,11 @@ EdgeVariances edge_variances(const BoundingBox& box, const ImageRect& roi,
   v.bottom_truncated = box.bottom >= roi.bottom() - tol;
   v.left_truncated = box.left <= roi.left() + tol;
   v.right_truncated = box.right >= roi.right() - tol;
-  v.top = v.top_truncated ? h2 / 4 : m.rel_var_top * h2;
-  v.bottom = v.bottom_truncated ? h2 / 4 : m.rel_var_bottom * h2;
-  v.left = v.left_truncated ? w2 / 4 : m.rel_var_left * w2;
-  v.right = v.right_truncated ? w2 / 4 : m.rel_var_right * w2;
+  const double bh2 = box.height() * box.height(), bw2 = box.width() * box.width();
+  v.top = v.top_truncated ? h2 / 4 : m.rel_var_top * h2 + m.box_rel_var_top * bh2;
+  v.bottom = v.bottom_truncated ? h2 / 4 : m.rel_var_bottom * h2 + m.box_rel_var_bottom * bh2;
+  v.left = v.left_truncated ? w2 / 4 : m.rel_var_left * w2 + m.box_rel_var_left * bw2;
+  v.right = v.right_truncated ? w2 / 4 : m.rel_var_right * w2 + m.box_rel_var_right * bw2;
   return v;
 }
 

@@ -60,6 +60,13 @@ struct EdgeNoise {
   double mean = 0;            ///< bias, fraction of the ROI side
   double variance = 0;        ///< about the mean, (fraction of the ROI side)^2
   double robust_variance = 0; ///< (1.4826 MAD)^2
+  /// Two-term fit of the squared pixel error (about the mean):
+  ///   e^2 ~ roi_part (ROI side)^2 + box_part (true box side)^2,
+  /// least squares with both parts >= 0: box_to_world's edge_rel_var_* and
+  /// edge_box_rel_var_* for a detector whose error scales with the person. The split is
+  /// identified only when the box / ROI ratio varies widely across the samples (relative
+  /// heights 0.2-0.9 separate them to ~10 %; 0.4-0.6 does not).
+  double roi_part = 0, box_part = 0;
 };
 
 struct ChanceBin {
@@ -82,8 +89,12 @@ Result<DetectorNoiseModel> characterize_detector(const std::vector<NoiseSample>&
 
 /// Table I layout (variances, means, counts) and the chance per relative height.
 std::string to_markdown(const DetectorNoiseModel& model);
-/// The box_to_world parameters (edge_rel_var_*) as a YAML params block; `robust` picks the
-/// robust variances.
-std::string to_box_to_world_yaml(const DetectorNoiseModel& model, bool robust = false);
+enum class NoiseFit {
+  kRoiRelative,  ///< the paper's model: edge_rel_var_* = variance
+  kRobust,       ///< the same with the robust variances
+  kRoiPlusBox,   ///< the two-term fit: edge_rel_var_* and edge_box_rel_var_*
+};
+/// The box_to_world noise parameters as a YAML params block.
+std::string to_box_to_world_yaml(const DetectorNoiseModel& model, NoiseFit fit = NoiseFit::kRoiRelative);
 
 }  // namespace mcdt::eval

@@ -53,14 +53,18 @@ struct PersonHeightPrior {
 
 /// Box-edge noise relative to the ROI the detector saw (paper Table I): an edge's pixel
 /// variance is rel_var * (ROI side)^2, the side being the ROI height for top/bottom and
-/// the ROI width for left/right. An edge within `truncation_tolerance_px` of the ROI
-/// border is truncated (the person continues beyond it) and gets (ROI side)^2 / 4.
+/// the ROI width for left/right. Detectors whose error scales with the person instead
+/// (hog_people, measured: docs/results-vision.md) add box_rel_var * (box side)^2, the box's
+/// own height for top/bottom and width for left/right (0 by default: the paper's model).
+/// An edge within `truncation_tolerance_px` of the ROI border is truncated (the person
+/// continues beyond it) and gets (ROI side)^2 / 4.
 struct EdgeNoiseModel {
   double rel_var_top = 0.0014;
   double rel_var_bottom = 0.0045;
   double rel_var_left = 0.0039;
   double rel_var_right = 0.0035;
   double truncation_tolerance_px = 1.0;
+  double box_rel_var_top = 0, box_rel_var_bottom = 0, box_rel_var_left = 0, box_rel_var_right = 0;
 };
 
 /// Per-edge pixel variances, px^2, and which edges were truncated.
