@@ -17,9 +17,10 @@
 #     node's real cost.
 #   - the camera renders at 10 Hz per robot (max_rate_hz; a 2040x1086 frame costs
 #     ~50-100 ms on 2 cores), the world still ticks at 40 Hz.
-#   - box_to_world's edge-noise model is the paper's SSD300 one (Table I); HOG's boxes
-#     (64x128 windows tightened to 96 px, a 1.05 pyramid, 8 px stride) err differently,
-#     so the measurement covariances are not HOG's.
+#   - box_to_world's edge noise is HOG's own, measured at input height 640 on rendered
+#     frames (build/bin/mcdt_detector_noise --frames 1000 --input-height 640 --rel-min 0.2,
+#     two-term fit): person-relative, sd 3.4 / 2.6 % of the box height (top / bottom) and
+#     6 % of its width, not the paper's SSD300 ROI-relative Table I (docs/results-vision.md).
 #   - the camera info b2w and roi use is the one the frames were rendered with
 #     (camera.camera_out), so `scale` on the camera stays consistent.
 #   - from b2w on this is drone.yaml (as of commit a67a5eb); keep the two in sync.
@@ -45,6 +46,9 @@ nodes:
   # Step 1b: boxes -> world measurements with covariance, self-pose bias removed.
   - name: b2w
     plugin: box_to_world
+    params: {edge_rel_var_top: 0.00017, edge_rel_var_bottom: 0.0, edge_rel_var_left: 0.0, edge_rel_var_right: 0.00001,
+             edge_box_rel_var_top: 0.00119, edge_box_rel_var_bottom: 0.00068,
+             edge_box_rel_var_left: 0.00392, edge_box_rel_var_right: 0.00365}
     inputs:
       detections: detector.detections
       # every pose enters a short history: a frame is projected with the pose at its
