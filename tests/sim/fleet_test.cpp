@@ -52,6 +52,24 @@ Trace run_fleet(const std::string& file, double duration, std::uint64_t seed,
   return trace;
 }
 
+// Every runnable pipeline the SDK ships loads, validates and builds an engine with the
+// built plugins (the per-robot drone*.yaml come in through the fleets).
+TEST(Fleet, EveryShippedPipelineLoadsAndBuilds) {
+  auto registry = std::make_shared<mcdt::PluginRegistry>();
+  ASSERT_TRUE(registry->load_directory(MCDT_PLUGIN_DIR).ok());
+  for (const char* file : {"demo.yaml", "two_drones_moving.yaml", "two_drones_stationary.yaml",
+                           "two_drones_moving_hog.yaml"}) {
+    mcdt::Diagnostics diags;
+    auto spec = mcdt::load_config_file(kPipelines + file, *registry, diags);
+    ASSERT_TRUE(spec.ok()) << file << ": " << diags.str();
+    mcdt::EngineOptions options;
+    options.load_default_plugins = false;
+    options.duration = mcdt::from_seconds(0.1);
+    auto engine = mcdt::Engine::from_spec(std::move(*spec), registry, options);
+    EXPECT_TRUE(engine.ok()) << file << ": " << engine.status().to_string();
+  }
+}
+
 TEST(Fleet, TwoRunsOfTheSameSeedAreBitIdentical) {
   Trace a = run_fleet("two_drones_moving.yaml", 20.0, 5);
   Trace b = run_fleet("two_drones_moving.yaml", 20.0, 5);
