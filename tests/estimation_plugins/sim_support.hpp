@@ -162,6 +162,9 @@ struct SimOptions {
   /// ekf_decel's update_space (fused and reference trackers): "world" or "image".
   std::string tracker_update_space = "world";
   double person_speed = 1.4;  ///< the walker's speed, m/s
+  /// spbc's reference is the true centroid at the frame (1 cm sd) instead of the reference
+  /// tracker: isolates the offset estimator from the reference's own error.
+  bool exact_reference = false;
   /// Called with every box_to_world output: robot id (1, 2), the measurements, the true
   /// person centroid and the robot's true pose (for per-measurement error statistics).
   std::function<void(std::uint32_t, const WorldMeasurements&, const Eigen::Vector3d&, const Pose&)> on_measurement;
@@ -334,12 +337,16 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
         r.bias->set_input_packet("measurements", meas);
         if (last_track) r.bias->set_input_packet("track", last_track);
         if (r.ref && r.last_ref) {
-          if (getenv("TRUEREF")) {
-            Track tt = *r.last_ref.get<Track>();
-            tt.state.head<3>() = P; tt.state.tail<3>().setZero(); tt.time = now;
-            tt.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-4;
-            r.bias->set_input("reference", tt, stamp);
-          } else r.bias->set_input_packet("reference", r.last_ref);
+          if (o.exact_reference) {
+            Track exact = *r.last_ref.get<Track>();
+            exact.state.head<3>() = P;
+            exact.state.tail<3>().setZero();
+            exact.time = now;
+            exact.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-4;
+            r.bias->set_input("reference", exact, stamp);
+          } else {
+            r.bias->set_input_packet("reference", r.last_ref);
+          }
         }
         if (auto st = r.bias->process(); !st.ok()) fail("bias", st);
         auto b = r.bias->take_outputs("bias");

@@ -665,7 +665,7 @@ TEST(SpbcReference, VisionAnchoredImageSpaceEstimatesTheConstantOffset) {
   const std::map<std::string, ParamValue> constant{{"decay_time_s", 1e9},
                                                    {"process_noise", std::vector<double>{2e-4, 2e-4, 2e-4}}};
   Eigen::Vector3d mean_image = Eigen::Vector3d::Zero(), mean_world = Eigen::Vector3d::Zero();
-  double err_image = 0, err_world = 0, rms_image = 0, rms_world = 0, rms_nb = 0;
+  double err_image = 0, err_world = 0, err_exact = 0, rms_image = 0, rms_world = 0, rms_nb = 0;
   for (int seed = 11; seed < 11 + kSeeds; ++seed) {
     auto image_params = constant;
     image_params["update_space"] = std::string("image");
@@ -677,8 +677,12 @@ TEST(SpbcReference, VisionAnchoredImageSpaceEstimatesTheConstantOffset) {
     wo.depth_rescale = true;
     SimOptions nb = im;
     nb.bias = BiasMode::kNoBias;
-    const SimResult a = run_cooperative_sim(im), b = run_cooperative_sim(wo), c = run_cooperative_sim(nb);
-    for (const SimResult* r : {&a, &b, &c})
+    SimOptions ex = im;
+    ex.exact_reference = true;
+    const SimResult a = run_cooperative_sim(im), b = run_cooperative_sim(wo), c = run_cooperative_sim(nb),
+                    x = run_cooperative_sim(ex);
+    err_exact += (x.bias1_tail - kOffset).norm() / kSeeds;
+    for (const SimResult* r : {&a, &b, &c, &x})
       for (const auto& f : r->failures) ADD_FAILURE() << f;
     ASSERT_TRUE(a.spbc1.has_value());
     EXPECT_GT(a.spbc1->box_updates, 400u);
@@ -694,11 +698,12 @@ TEST(SpbcReference, VisionAnchoredImageSpaceEstimatesTheConstantOffset) {
   std::printf("[ spbc ] vision, anchored, constant-offset model, %d seeds: image space: last-30-s mean error %.3f m "
               "(avg over seeds), mean of the seeds (%.3f, %.3f, %.3f) error %.3f m, fused 2D RMS %.3f m | world "
               "space + depth_rescale: %.3f m, (%.3f, %.3f, %.3f) error %.3f m, RMS %.3f m | image trackers, robot 1 "
-              "no_bias: RMS %.3f m\n",
+              "no_bias: RMS %.3f m | image space against the exact reference: %.3f m\n",
               kSeeds, err_image, mean_image.x(), mean_image.y(), mean_image.z(), (mean_image - kOffset).norm(),
               rms_image, err_world, mean_world.x(), mean_world.y(), mean_world.z(), (mean_world - kOffset).norm(),
-              rms_world, rms_nb);
+              rms_world, rms_nb, err_exact);
   EXPECT_LT((mean_image - kOffset).norm(), 0.3);  // no systematic error left
+  EXPECT_LT(err_exact, 0.3);  // the estimator itself, without the reference's error
   EXPECT_LT(err_image, 0.6 * err_world);
   EXPECT_LT(rms_image, rms_nb);
 }
