@@ -5,7 +5,6 @@
 // shared scene pieces (camera, observer poses, noise-free and noisy person boxes).
 
 #include <cmath>
-#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -161,13 +160,9 @@ struct SimOptions {
   bool depth_rescale = false;
   /// ekf_decel's update_space (fused and reference trackers): "world" or "image".
   std::string tracker_update_space = "world";
-  double person_speed = 1.4;  ///< the walker's speed, m/s
   /// spbc's reference is the true centroid at the frame (1 cm sd) instead of the reference
   /// tracker: isolates the offset estimator from the reference's own error.
   bool exact_reference = false;
-  /// Called with every box_to_world output: robot id (1, 2), the measurements, the true
-  /// person centroid and the robot's true pose (for per-measurement error statistics).
-  std::function<void(std::uint32_t, const WorldMeasurements&, const Eigen::Vector3d&, const Pose&)> on_measurement;
 };
 
 struct SimResult {
@@ -189,7 +184,7 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
   const CameraInfo cam = reference_camera();
   std::mt19937_64 rng(o.seed * 7919 + 17);
   std::normal_distribution<double> n(0.0, 1.0);
-  Walker walker(o.seed, o.person_speed);
+  Walker walker(o.seed);
 
   struct Robot {
     std::uint32_t id;
@@ -330,7 +325,6 @@ inline SimResult run_cooperative_sim(const SimOptions& o) {
       if (outs.empty()) continue;
       const Packet meas = outs.back();
       res.measurements += int(meas.get<WorldMeasurements>()->measurements.size());
-      if (o.on_measurement) o.on_measurement(r.id, *meas.get<WorldMeasurements>(), P, true_pose);
 
       // 3) Bias (against the track before this measurement), then the tracker.
       if (r.bias) {

@@ -130,11 +130,14 @@ Status SpbcNode::process(ProcessContext& ctx) {
     const Eigen::Vector3d p = s.mean.head<3>();
     const Eigen::Matrix3d Ppp = s.covariance.topLeftCorner<3, 3>();
     // Linearise at this robot's previous pose: independent of this frame's pose noise.
-    std::vector<WorldMeasurement> own = wm->measurements;
+    // (A copy only then: the boxes carry their camera and pose.)
+    std::vector<WorldMeasurement> relinearised;
     if (image_space_ && previous_pose_ && capture - previous_pose_time_ <= from_seconds(1.0)) {
-      for (auto& w : own)
+      relinearised = wm->measurements;
+      for (auto& w : relinearised)
         if (w.box) w.box->linearization_pose = *previous_pose_;
     }
+    const std::vector<WorldMeasurement>& own = relinearised.empty() ? wm->measurements : relinearised;
     std::size_t best = own.size();
     double best_nis = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < own.size(); ++i) {

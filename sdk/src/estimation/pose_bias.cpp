@@ -90,14 +90,9 @@ Result<double> PoseBiasFilter::nis(const Eigen::Vector3d& z, const Eigen::Matrix
 
 namespace {
 
-/// The box the offset estimate predicts: the camera moved back by the part of the offset
-/// not yet applied (true = corrected - (o - applied)).
-struct BoxResidual {
-  Eigen::Vector3d innovation;
-  Eigen::Matrix3d H, R;
-};
-
-Result<BoxResidual> box_residual(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
+/// The offset's box measurement linearised at `offset`: the box predicted with the camera
+/// moved back by the part of the offset not yet applied (true = corrected - (o - applied)).
+Result<Linearisation<3, 3>> box_residual(const geometry::BoxObservation& obs, const Eigen::Vector3d& p,
                                  const Eigen::Matrix3d& P_pp, const Eigen::Vector3d& applied,
                                  const Eigen::Vector3d& offset) {
   if (!p.allFinite() || !applied.allFinite()) {
@@ -113,8 +108,7 @@ Result<BoxResidual> box_residual(const geometry::BoxObservation& obs, const Eige
   auto pred = geometry::predict_box(shifted, p, options);
   if (!pred) return pred.status().with_context("PoseBiasFilter");
   // h depends on P - camera and camera = corrected - (o - applied): dh/do = dh/dP.
-  BoxResidual r{pred->innovation(), pred->d_centroid, pred->noise};
-  return r;
+  return Linearisation<3, 3>{pred->innovation(), pred->d_centroid, pred->noise};
 }
 
 }  // namespace
@@ -123,11 +117,7 @@ Result<UpdateReport<3>> PoseBiasFilter::update_box(const geometry::BoxObservatio
                                                    const Eigen::Matrix3d& P_pp, const Eigen::Vector3d& applied,
                                                    const ChiSquareGate* gate) {
   // Iterated: a wide prior (the first updates) is relinearised at its own update.
-  auto linearise = [&](const Eigen::Vector3d& o) -> Result<Linearisation<3, 3>> {
-    auto r = box_residual(obs, p, P_pp, applied, o);
-    if (!r) return r.status();
-    return Linearisation<3, 3>{r->innovation, r->H, r->R};
-  };
+  auto linearise = [&](const Eigen::Vector3d& o) { return box_residual(obs, p, P_pp, applied, o); };
   auto rep = iterated_ekf_update<3, 3>(state_, linearise, gate);
   if (rep && rep->accepted) ++updates_;
   return rep;
