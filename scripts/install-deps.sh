@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages the SDK builds and tests with. Idempotent; run as root.
 set -euo pipefail
 pkgs=(
-  build-essential cmake pkg-config ninja-build
+  build-essential cmake pkg-config ninja-build ccache
   libopencv-dev libeigen3-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
