@@ -3,6 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+# The NanoDet detector model (once, into a cache outside the repository); never fails.
+bash scripts/fetch_nanodet.sh || true
 # ccache, when installed, makes rebuilds and parallel checkouts cheap; the build is the same.
 launcher=()
 if command -v ccache >/dev/null; then

@@ -16,3 +16,9 @@ set_target_properties(mcdt_recall_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CM
 add_executable(mcdt_detector_noise detector_noise_bench.cpp)
 target_link_libraries(mcdt_detector_noise PRIVATE mcdt::sdk mcdt_hog_people_nodes)
 set_target_properties(mcdt_detector_noise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# NanoDet (opencv_dnn, model from scripts/fetch_nanodet.sh) and hog_people side by side on
+# opencv-doc's images: persons found, CPU ms, PNGs with both detectors' boxes (docs/images).
+add_executable(mcdt_nanodet_vs_hog nanodet_vs_hog.cpp)
+target_link_libraries(mcdt_nanodet_vs_hog PRIVATE mcdt::sdk mcdt_hog_people_nodes mcdt_opencv_dnn_nodes)
+set_target_properties(mcdt_nanodet_vs_hog PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

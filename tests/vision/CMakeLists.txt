@@ -18,7 +18,7 @@ if(MCDT_VISION_PYTHON)
 endif()
 set(_models_dir ${CMAKE_CURRENT_BINARY_DIR}/models)
 set(_models ${_models_dir}/ssd_test.onnx ${_models_dir}/yolov5_test.onnx
-            ${_models_dir}/yolov8_test.onnx ${_models_dir}/wrong_shape.onnx)
+            ${_models_dir}/yolov8_test.onnx ${_models_dir}/wrong_shape.onnx ${_models_dir}/nanodet_test.onnx)
 if(_have_onnx)
   add_custom_command(OUTPUT ${_models}
     COMMAND ${MCDT_VISION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/make_test_models.py ${_models_dir}
@@ -52,7 +52,7 @@ endif()
 
 mcdt_add_gtest(vision_roi_crop_test SOURCES roi_crop_test.cpp detector_node_test.cpp tiled_test.cpp
   LIBRARIES mcdt_tiled_nodes)
-mcdt_add_gtest(vision_opencv_dnn_test SOURCES opencv_dnn_test.cpp LIBRARIES mcdt_opencv_dnn_nodes)
+mcdt_add_gtest(vision_opencv_dnn_test SOURCES opencv_dnn_test.cpp nanodet_decoder_test.cpp LIBRARIES mcdt_opencv_dnn_nodes)
 target_compile_definitions(vision_opencv_dnn_test PRIVATE MCDT_VISION_MODELS_DIR="${_models_dir}"
   MCDT_VISION_HAVE_MODELS=$<BOOL:${_have_onnx}>)
 add_dependencies(vision_opencv_dnn_test mcdt_vision_test_models)
@@ -65,3 +65,9 @@ add_dependencies(vision_video_hog_test mcdt_vision_vtest)
 mcdt_add_gtest(vision_render_test SOURCES render_test.cpp LIBRARIES mcdt_hog_people_nodes mcdt_sim_camera_nodes)
 target_compile_definitions(vision_render_test PRIVATE MCDT_VTEST_AVI="${_vtest}")
 add_dependencies(vision_render_test mcdt_vision_vtest)
+
+# NanoDet-m on real images (the model comes from scripts/fetch_nanodet.sh; skipped without it).
+mcdt_add_gtest(vision_nanodet_test SOURCES nanodet_test.cpp LIBRARIES mcdt_opencv_dnn_nodes)
+target_compile_definitions(vision_nanodet_test PRIVATE MCDT_VTEST_AVI="${_vtest}" MCDT_OPENCV_DATA="${_vtest_dir}"
+  MCDT_PYTHON="${MCDT_VISION_PYTHON}" MCDT_TFJS_EVAL="${PROJECT_SOURCE_DIR}/scripts/nanodet/tfjs_graph.py")
+add_dependencies(vision_nanodet_test mcdt_vision_vtest)

@@ -42,6 +42,60 @@ def constant_detector(path, values, out_shape, input_hw=(300, 300)):
     onnx.save(model, path)
 
 
+def constant_multi_output(path, outputs, input_hw):
+    """Like constant_detector, with several outputs: the Conv's bias is split and reshaped."""
+    flat = [np.asarray(v, np.float32).ravel() for _, v in outputs]
+    sizes = [f.size for f in flat]
+    k = sum(sizes)
+    h, w = input_hw
+    inits = [
+        numpy_helper.from_array(np.zeros((k, 3, 1, 1), np.float32), "W"),
+        numpy_helper.from_array(np.concatenate(flat), "B"),
+    ]
+    parts = [f"part{i}" for i in range(len(outputs))]
+    nodes = [
+        helper.make_node("GlobalAveragePool", ["input"], ["gap"]),
+        helper.make_node("Conv", ["gap", "W", "B"], ["conv"], kernel_shape=[1, 1]),
+        helper.make_node("Split", ["conv"], parts, axis=1, split=sizes),
+    ]
+    for part, (name, value) in zip(parts, outputs):
+        inits.append(numpy_helper.from_array(np.asarray(value.shape, np.int64), name + "_shape"))
+        nodes.append(helper.make_node("Reshape", [part, name + "_shape"], [name]))
+    graph = helper.make_graph(
+        nodes, "constant_multi_output",
+        [helper.make_tensor_value_info("input", TensorProto.FLOAT, [1, 3, h, w])],
+        [helper.make_tensor_value_info(n, TensorProto.FLOAT, list(v.shape)) for n, v in outputs],
+        initializer=inits)
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 11)], producer_name="mcdt-tests")
+    model.ir_version = 7
+    onnx.checker.check_model(model)
+    onnx.save(model, path)
+
+
+def nanodet_head(size=64, classes=2, reg_max=10):
+    """A NanoDet head's outputs (strides 8, 16, 32) with three known candidates."""
+    bins = reg_max + 1
+    levels = {}
+    for s in (8, 16, 32):
+        n = (size // s) ** 2
+        levels[s] = (np.zeros((1, n, classes), np.float32), np.zeros((1, n, 4 * bins), np.float32))
+
+    def put(stride, row, col, cls, score, sides_in_bins):
+        scores, dist = levels[stride]
+        cell = row * (size // stride) + col
+        scores[0, cell, cls] = score
+        for k, b in enumerate(sides_in_bins):  # all of side k's mass on bin b
+            dist[0, cell, k * bins + b] = 40.0
+
+    put(16, 1, 2, 0, 0.8, [1, 1, 1, 1])  # centre (40, 24), 16 px each side: person (24, 8, 56, 40)
+    put(8, 2, 4, 0, 0.6, [2, 2, 2, 2])   # centre (36, 20), (20, 4, 52, 36): IoU 0.62 -> NMS
+    put(32, 1, 1, 1, 0.9, [0, 0, 1, 1])  # class 1 (not a person)
+    out = []
+    for s in (8, 16, 32):
+        out += [(f"cls_stride{s}", levels[s][0]), (f"reg_stride{s}", levels[s][1])]
+    return out
+
+
 def main():
     out = sys.argv[1]
     os.makedirs(out, exist_ok=True)
@@ -70,6 +124,9 @@ def main():
     anchors[3] = [160, 160, 80, 200, 0.85, 0.05]  # class 0
     anchors[5] = [60, 200, 30, 30, 0.02, 0.70]    # class 1
     constant_detector(os.path.join(out, "yolov8_test.onnx"), anchors.T.copy(), [1, 6, 8], (320, 320))
+
+    # NanoDet [1,N,C] + [1,N,44] per stride 8/16/32 on a 64x64 input.
+    constant_multi_output(os.path.join(out, "nanodet_test.onnx"), nanodet_head(), (64, 64))
 
     # An output that fits no decoder.
     constant_detector(os.path.join(out, "wrong_shape.onnx"), np.zeros(24), [1, 2, 3, 4])

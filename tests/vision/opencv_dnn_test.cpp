@@ -186,14 +186,59 @@ TEST(OpenCvDnn, WrongOutputShapeSaysWhatWasExpected) {
   EXPECT_NE(st.message().find("[1, 4 + C, N]"), std::string::npos) << st.message();
 }
 
-TEST(OpenCvDnn, CudaRequestFallsBackWhereOpenCvHasNoCuda) {
+TEST(OpenCvDnn, UnavailableBackendOrTargetIsRefusedAtOpen) {
+  REQUIRE_MODELS();
+  const std::string available = available_dnn_devices();
+  for (const auto& [backend, target] : std::vector<std::pair<std::string, std::string>>{
+           {"cuda", "cuda"}, {"cuda", "cuda_fp16"}, {"opencv", "opencl"}, {"opencv", "cuda"}}) {
+    if (available.find(backend + "/" + target) != std::string::npos) continue;  // a CUDA / OpenCL build
+    auto r = testing::NodeRunner::create<DnnNode>();
+    Status st = r.open({{"model", model("ssd_test.onnx")}, {"backend", backend}, {"target", target}});
+    ASSERT_FALSE(st.ok()) << backend << "/" << target;
+    EXPECT_NE(st.message().find("backend '" + backend + "' / target '" + target + "' is not available"),
+              std::string::npos) << st.message();
+    EXPECT_NE(st.message().find("available: " + available), std::string::npos) << st.message();
+  }
+  // What this build has runs, and says what it runs on.
+  auto r = testing::NodeRunner::create<DnnNode>();
+  ASSERT_TRUE(r.open({{"model", model("ssd_test.onnx")}, {"backend", std::string("opencv")},
+                      {"target", std::string("cpu")}})
+                  .ok());
+  EXPECT_EQ(r.node<DnnNode>().detector().backend_used(), "opencv/cpu");
+  ASSERT_NE(run(r, 300, 300), nullptr);
+}
+
+TEST(OpenCvDnn, NanoDetHeadIsFoundByShapeAndDecoded) {
   REQUIRE_MODELS();
   auto r = testing::NodeRunner::create<DnnNode>();
-  ASSERT_TRUE(r.open({{"model", model("ssd_test.onnx")}, {"backend", std::string("cuda")},
-                      {"target", std::string("cuda")}})
-                  .ok());
-  EXPECT_FALSE(r.node<DnnNode>().detector().backend_used().empty());
-  ASSERT_NE(run(r, 300, 300), nullptr);
+  Status st = r.open({{"model", model("nanodet_test.onnx")},
+                      {"input_width", std::int64_t{64}},
+                      {"input_height", std::int64_t{64}},
+                      {"person_class_ids", std::vector<double>{0}}});
+  ASSERT_TRUE(st.ok()) << st.to_string();
+  EXPECT_EQ(r.node<DnnNode>().detector().decoder(), DnnDecoder::kNanoDet);
+  const Detections* d = run(r, 128, 128);  // the 64x64 input is the frame at half size
+  ASSERT_NE(d, nullptr);
+  ASSERT_EQ(d->boxes.size(), 1u);  // class 1 filtered, the weaker overlapping person NMS'ed
+  EXPECT_NEAR(d->boxes[0].left, 48, 1e-3);
+  EXPECT_NEAR(d->boxes[0].top, 16, 1e-3);
+  EXPECT_NEAR(d->boxes[0].right, 112, 1e-3);
+  EXPECT_NEAR(d->boxes[0].bottom, 80, 1e-3);
+  EXPECT_NEAR(d->boxes[0].score, 0.8, 1e-5);
+}
+
+TEST(OpenCvDnn, NanoDetDecoderOnASingleOutputModelIsRefused) {
+  REQUIRE_MODELS();
+  auto r = testing::NodeRunner::create<DnnNode>();
+  Status st = r.open({{"model", model("ssd_test.onnx")}, {"decoder", std::string("nanodet")}});
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("do not fit decoder 'nanodet'"), std::string::npos) << st.message();
+  // A NanoDet head read with the wrong reg_max: its distributions look like scores.
+  auto q = testing::NodeRunner::create<DnnNode>();
+  st = q.open({{"model", model("nanodet_test.onnx")}, {"input_width", std::int64_t{64}},
+               {"input_height", std::int64_t{64}}, {"nanodet_reg_max", std::int64_t{7}}});
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("[1, N, 32]"), std::string::npos) << st.message();
 }
 
 TEST(DnnDecoders, ShapesAndAuto) {

@@ -11,14 +11,15 @@ const char* to_string(DnnDecoder d) {
     case DnnDecoder::kSsd: return "ssd";
     case DnnDecoder::kYoloV5: return "yolov5";
     case DnnDecoder::kYoloV8: return "yolov8";
+    case DnnDecoder::kNanoDet: return "nanodet";
   }
   return "?";
 }
 
 Result<DnnDecoder> parse_decoder(const std::string& s) {
-  for (auto d : {DnnDecoder::kAuto, DnnDecoder::kSsd, DnnDecoder::kYoloV5, DnnDecoder::kYoloV8})
+  for (auto d : {DnnDecoder::kAuto, DnnDecoder::kSsd, DnnDecoder::kYoloV5, DnnDecoder::kYoloV8, DnnDecoder::kNanoDet})
     if (s == to_string(d)) return d;
-  return InvalidArgument("unknown decoder '" + s + "': expected auto, ssd, yolov5 or yolov8");
+  return InvalidArgument("unknown decoder '" + s + "': expected auto, ssd, yolov5, yolov8 or nanodet");
 }
 
 std::string shape_string(const cv::Mat& m) {
@@ -35,6 +36,7 @@ const char* expected(DnnDecoder d) {
     case DnnDecoder::kSsd: return "[1, 1, N, 7] (SSD DetectionOutput: image, label, score, x1, y1, x2, y2)";
     case DnnDecoder::kYoloV5: return "[1, N, 5 + C] (YOLOv5: cx, cy, w, h, objectness, C class scores)";
     case DnnDecoder::kYoloV8: return "[1, 4 + C, N] (YOLOv8: cx, cy, w, h, C class scores)";
+    case DnnDecoder::kNanoDet: return "per stride [1, N, C] scores and [1, N, 4 (reg_max + 1)] box distributions (NanoDet)";
     default: return "[1, 1, N, 7] (SSD), [1, N, 5 + C] (YOLOv5) or [1, 4 + C, N] (YOLOv8)";
   }
 }

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// Output decoders of the opencv_dnn detector: SSD ([1,1,N,7]) and YOLO (v5 [1,N,5+C],
-/// v8 [1,4+C,N]). Boxes come out in detector-input pixels.
+/// v8 [1,4+C,N]); NanoDet / GFL heads (several outputs) in nanodet_decoder.hpp. Boxes come
+/// out in detector-input pixels.
 
 #include <string>
 #include <vector>
@@ -13,7 +14,7 @@
 
 namespace mcdt::vision {
 
-enum class DnnDecoder { kAuto, kSsd, kYoloV5, kYoloV8 };
+enum class DnnDecoder { kAuto, kSsd, kYoloV5, kYoloV8, kNanoDet };
 const char* to_string(DnnDecoder d);
 Result<DnnDecoder> parse_decoder(const std::string& s);
 
@@ -25,6 +26,8 @@ struct DecodeOptions {
   /// SSD: subtracted from the label before the class filter (0 for Caffe SSD, whose
   /// label 0 is the background: the paper's SSD300 VOC0712 has person = 15).
   int label_offset = 0;
+  int nanodet_reg_max = 10;            ///< NanoDet: bins per box side - 1 (NanoDet-m 416: 10)
+  double nanodet_center_offset = 0.5;  ///< NanoDet: cell centre at (index + offset) * stride
 };
 
 /// "[1, 1, 100, 7]".
@@ -35,7 +38,7 @@ std::string shape_string(const cv::Mat& m);
 /// and A >= 5, else v5 (needs B >= 6).
 Result<DnnDecoder> resolve_decoder(DnnDecoder wanted, const cv::Mat& output);
 
-/// Decodes one output blob (no NMS; the caller runs it).
+/// Decodes one output blob (no NMS; the caller runs it). kNanoDet: use decode_nanodet().
 Result<std::vector<Box>> decode(DnnDecoder decoder, const cv::Mat& output, const DecodeOptions& options);
 
 }  // namespace mcdt::vision

@@ -1,9 +1,10 @@
 #include "opencv_dnn.hpp"
 
+#include "nanodet_decoder.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 
 #include <mcdt/vision/boxes.hpp>
 
@@ -37,8 +38,9 @@ std::vector<ParamSpec> OpenCvDnn::params() {
       ParamSpec{"model", ParamType::kString, std::nullopt, {}, {}, {}, {},
                 "model weights (required): .caffemodel, .onnx, or any file cv::dnn::readNet reads"},
       param_string("config", "", {}, "network description: Caffe .prototxt (empty for ONNX)"),
-      param_string("decoder", "auto", {"auto", "ssd", "yolov5", "yolov8"},
-          "output layout: ssd [1,1,N,7], yolov5 [1,N,5+C], yolov8 [1,4+C,N]; auto picks by shape"),
+      param_string("decoder", "auto", {"auto", "ssd", "yolov5", "yolov8", "nanodet"},
+          "output layout: ssd [1,1,N,7], yolov5 [1,N,5+C], yolov8 [1,4+C,N], nanodet (per stride [1,N,C] scores + "
+          "[1,N,4(reg_max+1)] distributions); auto picks by shape"),
       ParamSpec{"input_width", ParamType::kInt, std::int64_t{300}, 16.0, 4096.0, {}, {}, "network input width, px"},
       ParamSpec{"input_height", ParamType::kInt, std::int64_t{300}, 16.0, 4096.0, {}, {}, "network input height, px"},
       param_string("fit", "stretch", {"stretch", "letterbox"},
@@ -47,23 +49,30 @@ std::vector<ParamSpec> OpenCvDnn::params() {
                 "per-channel mean subtracted, in the blob's channel order (paper SSD: 104, 117, 123 BGR)"},
       ParamSpec{"scale", ParamType::kDouble, 1.0, 1e-9, 1e4, {}, {},
                 "multiplier after mean subtraction (YOLO: 1/255 = 0.00392157)"},
+      ParamSpec{"std", ParamType::kDoubleList, std::vector<double>{1.0, 1.0, 1.0}, 1e-6, 1e4, {}, 3u,
+                "per-channel divisor after the scale, in the blob's channel order (NanoDet: 57.375, 57.12, 58.395)"},
       ParamSpec{"swap_rb", ParamType::kBool, false, {}, {}, {}, {}, "feed RGB instead of BGR (most ONNX/YOLO models)"},
       ParamSpec{"person_class_ids", ParamType::kDoubleList, std::vector<double>{15.0}, -1.0, 1e6, {}, {},
-                "classes kept (VOC SSD person: 15, COCO YOLO person: 0); empty list: all classes"},
+                "classes kept (VOC SSD person: 15, COCO YOLO / NanoDet person: 0); empty list: all classes"},
       ParamSpec{"score_threshold", ParamType::kDouble, 0.3, 0.0, 1.0, {}, {}, "minimum confidence (paper: 0.3)"},
       ParamSpec{"nms_iou", ParamType::kDouble, 0.45, 0.0, 1.0, {}, {},
                 "IoU above which a lower-scoring box of the same class is suppressed (1: no NMS)"},
       ParamSpec{"yolo_normalized", ParamType::kBool, false, {}, {}, {}, {},
                 "YOLO boxes are in [0, 1] rather than input pixels"},
+      ParamSpec{"nanodet_reg_max", ParamType::kInt, std::int64_t{10}, 1.0, 64.0, {}, {},
+                "NanoDet: bins per box side minus one (NanoDet-m 416: 10, NanoDet-Plus: 7)"},
+      ParamSpec{"nanodet_center_offset", ParamType::kDouble, 0.5, 0.0, 1.0, {}, {},
+                "NanoDet: cell centre at (index + offset) * stride (NanoDet 0.x / GFL: 0.5, NanoDet-Plus: 0)"},
       ParamSpec{"output_class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
                 "write this class id on every box (-1: keep the model's)"},
       param_string("backend", "default", {"default", "opencv", "cuda"},
-          "cv::dnn backend; cuda falls back to opencv (with a warning) where OpenCV has no CUDA"),
-      param_string("target", "cpu", {"cpu", "cuda", "cuda_fp16", "opencl"}, "cv::dnn target"),
+          "cv::dnn backend (default = opencv); one this OpenCV build lacks fails at open()"),
+      param_string("target", "cpu", {"cpu", "opencl", "opencl_fp16", "cuda", "cuda_fp16"},
+          "cv::dnn target; must be available for the backend (cuda needs backend cuda)"),
   };
 }
 
-Status OpenCvDnn::open(const Params& p, const NodeContext& ctx) {
+Status OpenCvDnn::open(const Params& p, const NodeContext&) {
   model_ = p.get<std::string>("model");
   const std::string config = p.get<std::string>("config");
   MCDT_RETURN_IF_ERROR(check_file(model_, "model"));
@@ -71,6 +80,8 @@ Status OpenCvDnn::open(const Params& p, const NodeContext& ctx) {
   if (ext == ".caffemodel" && config.empty())
     return InvalidArgument("model '" + model_ + "' is a Caffe model: set `config` to its deploy .prototxt");
   if (!config.empty()) MCDT_RETURN_IF_ERROR(check_file(config, "config"));
+  auto device = select_dnn_device(p.get<std::string>("backend"), p.get<std::string>("target"));
+  if (!device) return device.status().with_context("model '" + model_ + "'");
 
   try {
     net_ = cv::dnn::readNet(model_, config);
@@ -80,42 +91,25 @@ Status OpenCvDnn::open(const Params& p, const NodeContext& ctx) {
                            "cv::dnn::readNet reads (OpenCV says: " + e.err + ")");
   }
   if (net_.empty()) return InvalidArgument("model '" + model_ + "' loaded as an empty network");
-
-  // Backend and target.
-  const std::string backend = p.get<std::string>("backend"), target = p.get<std::string>("target");
-  int be = cv::dnn::DNN_BACKEND_DEFAULT, tg = cv::dnn::DNN_TARGET_CPU;
-  if (backend == "opencv") be = cv::dnn::DNN_BACKEND_OPENCV;
-  if (backend == "cuda") be = cv::dnn::DNN_BACKEND_CUDA;
-  if (target == "cuda") tg = cv::dnn::DNN_TARGET_CUDA;
-  if (target == "cuda_fp16") tg = cv::dnn::DNN_TARGET_CUDA_FP16;
-  if (target == "opencl") tg = cv::dnn::DNN_TARGET_OPENCL;
-  bool available = false;
-  for (const auto& bt : cv::dnn::getAvailableBackends())
-    if ((bt.first == be || be == cv::dnn::DNN_BACKEND_DEFAULT) && bt.second == tg) available = true;
-  if (!available) {
-    std::cerr << "[opencv_dnn] " << ctx.node_name << ": backend '" << backend << "' / target '" << target
-              << "' not available in this OpenCV build; using opencv/cpu\n";
-    be = cv::dnn::DNN_BACKEND_OPENCV;
-    tg = cv::dnn::DNN_TARGET_CPU;
-  }
-  net_.setPreferableBackend(be);
-  net_.setPreferableTarget(tg);
-  backend_used_ = (be == cv::dnn::DNN_BACKEND_CUDA ? std::string("cuda") : std::string("opencv")) + "/" +
-                  (tg == cv::dnn::DNN_TARGET_CPU ? "cpu" : target);
+  net_.setPreferableBackend(device->backend);
+  net_.setPreferableTarget(device->target);
+  backend_used_ = device->name;
 
   spec_ = ResizeSpec{};
   spec_.width = int(p.get<std::int64_t>("input_width"));
   spec_.height = int(p.get<std::int64_t>("input_height"));
   spec_.fit = p.get<std::string>("fit") == "letterbox" ? Fit::kLetterbox : Fit::kStretch;
   const auto& m = p.get<std::vector<double>>("mean");
-  mean_ = cv::Scalar(m.at(0), m.at(1), m.at(2));
-  scale_ = p.get<double>("scale");
-  swap_rb_ = p.get<bool>("swap_rb");
+  const auto& sd = p.get<std::vector<double>>("std");
+  blob_ = BlobOptions{cv::Scalar(m.at(0), m.at(1), m.at(2)), cv::Scalar(sd.at(0), sd.at(1), sd.at(2)),
+                      p.get<double>("scale"), p.get<bool>("swap_rb")};
   decode_ = DecodeOptions{};
   decode_.input_width = spec_.width;
   decode_.input_height = spec_.height;
   decode_.score_threshold = float(p.get<double>("score_threshold"));
   decode_.yolo_normalized = p.get<bool>("yolo_normalized");
+  decode_.nanodet_reg_max = int(p.get<std::int64_t>("nanodet_reg_max"));
+  decode_.nanodet_center_offset = p.get<double>("nanodet_center_offset");
   decode_.class_ids.clear();
   for (double c : p.get<std::vector<double>>("person_class_ids")) decode_.class_ids.push_back(int(std::lround(c)));
   nms_iou_ = p.get<double>("nms_iou");
@@ -123,35 +117,52 @@ Status OpenCvDnn::open(const Params& p, const NodeContext& ctx) {
   auto dec = parse_decoder(p.get<std::string>("decoder"));
   if (!dec) return dec.status();
 
-  // One dry run: checks that the net runs on this input size and that its output fits.
+  // One dry run: checks that the net runs on this input size and that its outputs fit.
   out_names_ = net_.getUnconnectedOutLayersNames();
-  cv::Mat out;
-  try {
-    cv::Mat blank(spec_.height, spec_.width, CV_8UC3, cv::Scalar(114, 114, 114));
-    net_.setInput(cv::dnn::blobFromImage(blank, scale_, cv::Size(), mean_, swap_rb_, false, CV_32F));
-    out = net_.forward();
-  } catch (const cv::Exception& e) {
+  auto outs = forward(cv::Mat(spec_.height, spec_.width, CV_8UC3, cv::Scalar(114, 114, 114)));
+  if (!outs)
     return InvalidArgument("model '" + model_ + "' does not run on a " + std::to_string(spec_.width) + "x" +
-                           std::to_string(spec_.height) +
-                           " BGR input (check input_width / input_height against the model; OpenCV says: " + e.err +
-                           ")");
+                           std::to_string(spec_.height) + " input on " + backend_used_ +
+                           " (check input_width / input_height against the model): " + outs.status().message());
+  return choose_decoder(*dec, *outs).with_context("model '" + model_ + "'");
+}
+
+Status OpenCvDnn::choose_decoder(DnnDecoder wanted, const std::vector<cv::Mat>& outs) {
+  // Several outputs: a NanoDet head (auto or asked for); one output: SSD / YOLO by shape.
+  if (wanted == DnnDecoder::kNanoDet || (wanted == DnnDecoder::kAuto && outs.size() > 1)) {
+    auto levels = match_nanodet_outputs(outs, decode_);
+    if (!levels) return levels.status();
+    decoder_ = DnnDecoder::kNanoDet;
+    return OkStatus();
   }
-  auto resolved = resolve_decoder(*dec, out);
-  if (!resolved) return resolved.status().with_context("model '" + model_ + "'");
+  auto resolved = resolve_decoder(wanted, outs.front());
+  if (!resolved) return resolved.status();
   decoder_ = *resolved;
   return OkStatus();
 }
 
-Result<std::vector<Box>> OpenCvDnn::detect(const cv::Mat& input) {
-  cv::Mat out;
+Result<std::vector<cv::Mat>> OpenCvDnn::forward(const cv::Mat& input) {
+  std::vector<cv::Mat> outs;
   try {
-    // input is already input_width x input_height (the node resized the ROI).
-    net_.setInput(cv::dnn::blobFromImage(input, scale_, cv::Size(), mean_, swap_rb_, false, CV_32F));
-    out = net_.forward();
+    net_.setInput(make_blob(input, blob_));
+    net_.forward(outs, out_names_);
   } catch (const cv::Exception& e) {
-    return Internal("model '" + model_ + "': forward failed: " + e.err);
+    return Internal("forward failed (OpenCV says: " + e.err + ")");
   }
-  auto boxes = decode(decoder_, out, decode_);
+  if (outs.empty()) return Internal("the net produced no output");
+  return outs;
+}
+
+Result<std::vector<Box>> OpenCvDnn::decode_outputs(const std::vector<cv::Mat>& outs) const {
+  if (decoder_ == DnnDecoder::kNanoDet) return decode_nanodet(outs, decode_);
+  return decode(decoder_, outs.front(), decode_);
+}
+
+Result<std::vector<Box>> OpenCvDnn::detect(const cv::Mat& input) {
+  // input is already input_width x input_height (the node resized the ROI).
+  auto outs = forward(input);
+  if (!outs) return outs.status().with_context("model '" + model_ + "'");
+  auto boxes = decode_outputs(*outs);
   if (!boxes) return boxes.status().with_context("model '" + model_ + "'");
   std::vector<Box> kept = nms_iou_ < 1.0 ? nms(std::move(*boxes), nms_iou_, true) : std::move(*boxes);
   if (output_class_id_ >= 0)

@@ -2,6 +2,6 @@
 
 #include "opencv_dnn.hpp"
 
-MCDT_PLUGIN("opencv_dnn", "Any OpenCV-DNN detector (Caffe SSD, ONNX SSD / YOLO) on the ROI") {
+MCDT_PLUGIN("opencv_dnn", "Any OpenCV-DNN detector (Caffe SSD, ONNX SSD / YOLO, NanoDet) on the ROI") {
   plugin.add<mcdt::DetectorNode<mcdt::vision::OpenCvDnn>>();
 }
