@@ -1,6 +1,7 @@
 // NanoDet and hog_people side by side on Debian's opencv-doc images (messi5.jpg,
 // basketball1.png, vtest.avi frames): persons found, their scores, CPU ms per image, and
-// each image with both detectors' boxes drawn (HOG left, NanoDet right) into a small PNG.
+// messi5, basketball1 and vtest frame 200 with both detectors' boxes drawn (HOG left,
+// NanoDet right) into small PNGs.
 //
 // NanoDet: the whole image stretched to 416 x 416 (one call). HOG: native resolution
 // (input height = image height), as tests/vision/hog_people_test.cpp runs it.
@@ -107,11 +108,12 @@ int main(int argc, char** argv) {
     Panel h = run(hog, img), n = run(nanodet, img);
     std::printf("| %s | %dx%d | %zu (%s) | %.0f | %zu (%s) | %.0f |\n", name.c_str(), img.cols, img.rows,
                 h.boxes.size(), scores(h.boxes).c_str(), h.ms, n.boxes.size(), scores(n.boxes).c_str(), n.ms);
+    if (name == "vtest_0" || name == "vtest_400") continue;  // the table only: docs shows one vtest frame
     cv::putText(h.image, "HOG", {8, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.9, {0, 0, 255}, 2);
     cv::putText(n.image, "NanoDet", {8, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.9, {0, 0, 255}, 2);
     cv::Mat pair, small;
     cv::hconcat(h.image, n.image, pair);
-    const double s = 720.0 / pair.cols;
+    const double s = 560.0 / pair.cols;
     cv::resize(pair, small, cv::Size(), s, s, cv::INTER_AREA);
     cv::imwrite(out + "/nanodet_vs_hog_" + name + ".png", small, {cv::IMWRITE_PNG_COMPRESSION, 9});
   }

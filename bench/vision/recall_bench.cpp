@@ -22,7 +22,10 @@
 // A person counts as found when a box has IoU >= 0.5 with the true box (head/feet
 // rows, 0.45 m shoulders as sim_world). Times: thread CPU per frame, cv::setNumThreads(1).
 //
-//   build-vis/bin/mcdt_recall_bench [--shots 20] [--input-height 256] [--dump DIR]
+// --detector nanodet: NanoDet (opencv_dnn, model from scripts/fetch_nanodet.sh) instead,
+// 416 x 416 input (stretched), 416 x 416 native tiles; --input-height is then ignored.
+//
+//   build-vis/bin/mcdt_recall_bench [--shots 20] [--input-height 256] [--detector hog|nanodet] [--dump DIR]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +47,7 @@
 #include <mcdt/vision/roi_crop.hpp>
 #include <mcdt/vision/tiling.hpp>
 
+#include "nanodet_detector.hpp"
 #include "rendered_shots.hpp"
 
 namespace {
@@ -82,13 +86,14 @@ bool overlaps(const RegionOfInterest& r, const Box& b) {
 
 int main(int argc, char** argv) {
   int shots = 20, input_height = 256;
-  std::string dump;
+  std::string dump, detector_name = "hog";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--shots") && i + 1 < argc) shots = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) dump = argv[++i];
     else if (!std::strcmp(argv[i], "--input-height") && i + 1 < argc) input_height = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--detector") && i + 1 < argc) detector_name = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--shots N] [--input-height PX] [--dump DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shots N] [--input-height PX] [--detector hog|nanodet] [--dump DIR]\n", argv[0]);
       return 2;
     }
   }
@@ -99,11 +104,24 @@ int main(int argc, char** argv) {
   }
   const cv::Size sizes[] = {{2040, 1086}, {3840, 2160}};
   const double dists[] = {8, 12, 16, 24, 32, 40};
+  if (detector_name != "hog" && detector_name != "nanodet") {
+    std::fprintf(stderr, "--detector: '%s', expected hog or nanodet\n", detector_name.c_str());
+    return 2;
+  }
+  const bool use_nanodet = detector_name == "nanodet";
   Hog hog(input_height);
+  benchvision::NanoDet nanodet_det;
+  if (use_nanodet && !nanodet_det.ok()) {
+    std::printf("SKIP: %s\n", nanodet_det.why().c_str());
+    return 0;
+  }
+  Detector& det = use_nanodet ? static_cast<Detector&>(nanodet_det) : hog;
   std::map<std::pair<int, int>, Tally> tally[kPaths];  // (size, dist) -> per path
   std::map<std::pair<int, int>, double> person_px, render_ms, ks_fraction;
   // Native tiles of the detector's input size (341x256 with the default input height).
-  const vision::TilingOptions tiling{int(std::lround(input_height * 4.0 / 3.0)), input_height, 0.2};
+  const vision::TilingOptions tiling = use_nanodet
+      ? vision::TilingOptions{416, 416, 0.2}
+      : vision::TilingOptions{int(std::lround(input_height * 4.0 / 3.0)), input_height, 0.2};
 
   for (int si = 0; si < 2; ++si) {
     const auto K = reference_camera(sizes[si].width, sizes[si].height);
@@ -148,7 +166,7 @@ int main(int argc, char** argv) {
               if (overlaps(t, truth)) regions.push_back(t);
             regions.push_back(vision::whole_image_roi(img->image.size()));
           }
-          auto res = run_detector(hog, img->image, "bgr8", regions);
+          auto res = run_detector(det, img->image, "bgr8", regions);
           Tally& t = tally[p][{si, di}];
           t.cpu_s += cpu_now() - t0;
           ++t.frames;
@@ -183,14 +201,16 @@ int main(int argc, char** argv) {
       auto img = renderers[0].render(K, pose, mount, &person);
       cv::setNumThreads(1);
       const double t0 = cpu_now();
-      auto res = run_detector(hog, img->image, "bgr8", regions);
+      auto res = run_detector(det, img->image, "bgr8", regions);
       tiled_full_ms[si] += 1e3 * (cpu_now() - t0) / 2;
       tiled_full_calls[si] = res ? res->detector_calls : 0;
     }
   }
 
-  std::printf("\nhog_people (input_height %d) recall (IoU >= 0.5), %d shots per distance; person = mean true box "
-              "height, px\n\n", input_height, shots);
+  const std::string what = use_nanodet ? std::string("NanoDet (416x416)")
+                                        : "hog_people (input_height " + std::to_string(input_height) + ")";
+  std::printf("\n%s recall (IoU >= 0.5), %d shots per distance; person = mean true box height, px\n\n", what.c_str(),
+              shots);
   for (int si = 0; si < 2; ++si) {
     std::printf("%dx%d (render %.0f ms/frame on 2 threads)\n\n", sizes[si].width, sizes[si].height,
                 render_ms[{si, 0}]);

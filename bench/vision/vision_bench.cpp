@@ -14,6 +14,7 @@
 // width, scaled with the width), 8 m altitude, 45 deg down, person 8 m ahead.
 //
 // Single-threaded OpenCV (cv::setNumThreads(1)) so figures compare across machines.
+#include <filesystem>
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -29,6 +30,7 @@
 #include <mcdt/vision/tiling.hpp>
 
 #include "hog_people.hpp"
+#include "nanodet_detector.hpp"
 
 namespace {
 
@@ -174,6 +176,19 @@ void BM_Hog_Tiled(benchmark::State& s) { run_path<Hog>(s, kTiled, {341, 256}, vi
 BENCHMARK(BM_Hog_Active)->Apply(Args)->MinTime(0.5);
 BENCHMARK(BM_Hog_Whole)->Apply(Args)->MinTime(0.5);
 BENCHMARK(BM_Hog_Tiled)->Apply(Args)->Iterations(1);
+
+// NanoDet (opencv_dnn, model from scripts/fetch_nanodet.sh): 416x416 input, 416x416 tiles.
+template <Mode M>
+void BM_NanoDet(benchmark::State& s) {
+  if (!std::filesystem::exists(vision::nanodet_onnx_path())) {
+    s.SkipWithError(("no NanoDet model at " + vision::nanodet_onnx_path() + ": run scripts/fetch_nanodet.sh").c_str());
+    return;
+  }
+  run_path<benchvision::NanoDet>(s, M, {416, 416}, vision::Interpolation::kLinear);
+}
+BENCHMARK_TEMPLATE(BM_NanoDet, kActive)->Apply(Args)->MinTime(1.0);
+BENCHMARK_TEMPLATE(BM_NanoDet, kWhole)->Apply(Args)->MinTime(1.0);
+BENCHMARK_TEMPLATE(BM_NanoDet, kTiled)->Apply(Args)->Iterations(1);
 
 // The pieces of the active path: the ROI geometry, and crop + resize alone per
 // interpolation (ROI of the active path at each resolution -> 300x300).

@@ -18,6 +18,7 @@
 
 #include <mcdt/messages/frame.hpp>
 #include <mcdt/testing/node_runner.hpp>
+#include <mcdt/vision/boxes.hpp>
 
 #include "nanodet_model.hpp"
 #include "opencv_dnn.hpp"
@@ -121,6 +122,67 @@ TEST(NanoDet, OnnxUnderOpenCvMatchesTheTfjsGraphOnRealImages) {
     }
   }
   fs::remove_all(dir);
+}
+
+/// NanoDet through the node on the whole image (stretched to 416 x 416).
+std::vector<Box> detect_persons(const cv::Mat& img) {
+  auto r = testing::NodeRunner::create<DnnNode>();
+  Status st = r.open(nanodet_params(nanodet_onnx_path()));
+  EXPECT_TRUE(st.ok()) << st.to_string();
+  r.set_input("image", Frame{img, "bgr8", "camera"});
+  st = r.process();
+  EXPECT_TRUE(st.ok()) << st.to_string();
+  const Detections* d = r.last<Detections>("detections");
+  return d ? d->boxes : std::vector<Box>{};
+}
+
+Box labelled(double l, double t, double r, double b) {
+  Box x;
+  x.left = l, x.top = t, x.right = r, x.bottom = b;
+  return x;
+}
+
+/// The best IoU of a box scoring >= min_score with `truth`.
+double best_iou(const std::vector<Box>& boxes, const Box& truth, double min_score) {
+  double best = 0;
+  for (const Box& b : boxes)
+    if (b.score >= min_score) best = std::max(best, iou(b, truth));
+  return best;
+}
+
+// Persons marked by hand on the images (head to feet, outstretched limbs included), and
+// found by a confident (>= 0.5) NanoDet box of IoU >= 0.5, the usual detection criterion.
+TEST(NanoDet, FindsThePersonsPlainlyVisibleInRealImages) {
+  REQUIRE_NANODET();
+  struct Case {
+    std::string name;
+    cv::Mat image;
+    std::vector<Box> persons;
+  };
+  const std::vector<Case> cases = {
+      {"messi5.jpg", cv::imread(data_file("messi5.jpg")), {labelled(60, 60, 460, 335)}},
+      // vtest frame 200: the two walkers nearest the camera (right side, ~105 px tall).
+      {"vtest.avi#200", vtest_frame(200), {labelled(614, 258, 652, 372), labelled(704, 250, 748, 358)}},
+      // basketball1: the man cut by the right border. (The man on the left, plainly visible
+      // too, is missed: best score 0.47 on his head and the ball; docs/results-vision.md.)
+      {"basketball1.png", cv::imread(data_file("basketball1.png")), {labelled(400, 10, 640, 480)}},
+  };
+  for (const Case& c : cases) {
+    REQUIRE_IMAGE(c.image, c.name);
+    const auto boxes = detect_persons(c.image);
+    for (const Box& p : c.persons)
+      EXPECT_GE(best_iou(boxes, p, 0.5), 0.5) << c.name << ": no confident box on the person at (" << p.left
+                                               << ", " << p.top << ") - (" << p.right << ", " << p.bottom << ")";
+  }
+}
+
+TEST(NanoDet, NoConfidentPersonInImagesWithoutPeople) {
+  REQUIRE_NANODET();
+  for (const char* name : {"fruits.jpg", "home.jpg", "baboon.jpg", "box.png"}) {
+    const cv::Mat img = cv::imread(data_file(name));
+    REQUIRE_IMAGE(img, name);
+    for (const Box& b : detect_persons(img)) EXPECT_LT(b.score, 0.5) << name << ": a person box scoring " << b.score;
+  }
 }
 
 }  // namespace
