@@ -14,7 +14,7 @@ set_target_properties(mcdt_recall_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CM
 # with eval::characterize_detector. A plain program; needs vtest.avi. Figures:
 # docs/results-vision.md.
 add_executable(mcdt_detector_noise detector_noise_bench.cpp)
-target_link_libraries(mcdt_detector_noise PRIVATE mcdt::sdk mcdt_hog_people_nodes)
+target_link_libraries(mcdt_detector_noise PRIVATE mcdt::sdk mcdt_hog_people_nodes mcdt_opencv_dnn_nodes)
 set_target_properties(mcdt_detector_noise PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # NanoDet (opencv_dnn, model from scripts/fetch_nanodet.sh) and hog_people side by side on

@@ -9,15 +9,21 @@
 // edge variances per relative-height bin (is the noise relative to the ROI, as the paper
 // models it, or to the person?), and the box_to_world parameters.
 //
+// --detector nanodet: NanoDet (opencv_dnn, model from scripts/fetch_nanodet.sh, 416 x 416
+// stretched) on the same ROIs instead of hog_people.
+//
 //   build/bin/mcdt_detector_noise [--frames 400] [--input-height 256] [--rel-min 0.3] [--rel-max 0.9]
+//                                 [--detector hog|nanodet]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <mcdt/eval/detector_noise.hpp>
 
+#include "nanodet_detector.hpp"
 #include "rendered_shots.hpp"
 
 using namespace mcdt;
@@ -25,13 +31,16 @@ using namespace mcdt;
 int main(int argc, char** argv) {
   int frames = 400, input_height = 256;
   double rel_min = 0.3, rel_max = 0.9;
+  std::string detector_name = "hog";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--input-height") && i + 1 < argc) input_height = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--rel-min") && i + 1 < argc) rel_min = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--rel-max") && i + 1 < argc) rel_max = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--detector") && i + 1 < argc) detector_name = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--frames N] [--input-height PX] [--rel-min R] [--rel-max R]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--frames N] [--input-height PX] [--rel-min R] [--rel-max R] [--detector hog|nanodet]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -45,7 +54,18 @@ int main(int argc, char** argv) {
     return 0;
   }
   const auto K = benchvision::reference_camera(2040, 1086);
+  if (detector_name != "hog" && detector_name != "nanodet") {
+    std::fprintf(stderr, "--detector: '%s', expected hog or nanodet\n", detector_name.c_str());
+    return 2;
+  }
+  const bool use_nanodet = detector_name == "nanodet";
   benchvision::Hog hog(input_height);
+  benchvision::NanoDet nanodet;
+  if (use_nanodet && !nanodet.ok()) {
+    std::printf("SKIP: %s\n", nanodet.why().c_str());
+    return 0;
+  }
+  Detector& det = use_nanodet ? static_cast<Detector&>(nanodet) : hog;
   const double dists[] = {8, 12, 16, 24};
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> U(0, 1);
@@ -63,7 +83,7 @@ int main(int argc, char** argv) {
     eval::NoiseSample s;
     s.truth = t;
     s.roi = RegionOfInterest{x, y, w, h, RegionOfInterest::Origin::kTrack};
-    auto res = run_detector(hog, shot->frame.image, "bgr8", {s.roi});
+    auto res = run_detector(det, shot->frame.image, "bgr8", {s.roi});
     if (!res) {
       std::fprintf(stderr, "detector failed: %s\n", res.status().to_string().c_str());
       return 1;
@@ -77,8 +97,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", model.status().to_string().c_str());
     return 1;
   }
-  std::printf("## hog_people (input height %d) on rendered frames, relative height %.2f-%.2f\n\n", input_height,
-              rel_min, rel_max);
+  const std::string what = use_nanodet ? std::string("NanoDet (416x416)")
+                                        : "hog_people (input height " + std::to_string(input_height) + ")";
+  std::printf("## %s on rendered frames, relative height %.2f-%.2f\n\n", what.c_str(), rel_min, rel_max);
   std::printf("%s\n", eval::to_markdown(*model).c_str());
   // Per relative-height bin: ROI-relative noise is constant across bins; person-relative
   // noise grows as the relative height squared.

@@ -20,8 +20,8 @@
 #include <mcdt/detector.hpp>
 #include <mcdt/vision/render.hpp>
 
-#include "hog_people.hpp"
 #include "nanodet_detector.hpp"
+#include "rendered_shots.hpp"
 
 namespace {
 
@@ -32,16 +32,6 @@ double cpu_now() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
-
-class NativeHog : public vision::HogPeople {
- public:
-  explicit NativeHog(int input_height) {
-    Params p;
-    for (const ParamSpec& s : vision::HogPeople::params()) p.set(s.name, *s.default_value);
-    p.set("input_height", std::int64_t{input_height});
-    (void)open(p, {});
-  }
-};
 
 struct Panel {
   cv::Mat image;
@@ -104,7 +94,7 @@ int main(int argc, char** argv) {
       std::printf("| %s | missing (apt install opencv-doc) | | | | |\n", name.c_str());
       continue;
     }
-    NativeHog hog(img.rows);
+    benchvision::Hog hog(img.rows);
     Panel h = run(hog, img), n = run(nanodet, img);
     std::printf("| %s | %dx%d | %zu (%s) | %.0f | %zu (%s) | %.0f |\n", name.c_str(), img.cols, img.rows,
                 h.boxes.size(), scores(h.boxes).c_str(), h.ms, n.boxes.size(), scores(n.boxes).c_str(), n.ms);

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include <mcdt/messages/frame.hpp>
 #include <mcdt/testing/node_runner.hpp>
 
+#include "nanodet_model.hpp"
 #include "opencv_dnn.hpp"
 
 namespace mcdt::vision {
@@ -239,6 +241,20 @@ TEST(OpenCvDnn, NanoDetDecoderOnASingleOutputModelIsRefused) {
                {"input_height", std::int64_t{64}}, {"nanodet_reg_max", std::int64_t{7}}});
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("[1, N, 32]"), std::string::npos) << st.message();
+}
+
+TEST(OpenCvDnn, CachePrefixNamesAFileInTheModelCache) {
+  const char* old = std::getenv("MCDT_MODEL_CACHE");
+  const std::string saved = old ? old : "";
+  ::setenv("MCDT_MODEL_CACHE", "/nonexistent/models", 1);
+  EXPECT_EQ(resolve_model_path("cache:nanodet_416.onnx"), "/nonexistent/models/nanodet_416.onnx");
+  EXPECT_EQ(resolve_model_path("models/cache:x.onnx"), "models/cache:x.onnx");  // only as a prefix
+  auto r = testing::NodeRunner::create<DnnNode>();
+  Status st = r.open({{"model", std::string("cache:absent.onnx")}});
+  EXPECT_EQ(st.code(), StatusCode::kNotFound);
+  EXPECT_NE(st.message().find("/nonexistent/models/absent.onnx"), std::string::npos) << st.message();
+  if (old) ::setenv("MCDT_MODEL_CACHE", saved.c_str(), 1);
+  else ::unsetenv("MCDT_MODEL_CACHE");
 }
 
 TEST(DnnDecoders, ShapesAndAuto) {

@@ -11,19 +11,25 @@ std::string env(const char* name) {
   return v && *v ? std::string(v) : std::string();
 }
 
-std::string model_cache() {
+}  // namespace
+
+std::string model_cache_dir() {
   if (auto c = env("MCDT_MODEL_CACHE"); !c.empty()) return c;
   if (auto x = env("XDG_CACHE_HOME"); !x.empty()) return x + "/mcdt/models";
   return env("HOME") + "/.cache/mcdt/models";
 }
-}  // namespace
+
+std::string resolve_model_path(const std::string& path) {
+  static const std::string prefix = "cache:";
+  return path.rfind(prefix, 0) == 0 ? model_cache_dir() + "/" + path.substr(prefix.size()) : path;
+}
 
 std::string nanodet_onnx_path() {
   if (auto p = env("MCDT_NANODET_ONNX"); !p.empty()) return p;
-  return model_cache() + "/nanodet_416.onnx";
+  return model_cache_dir() + "/nanodet_416.onnx";
 }
 
-std::string nanodet_tfjs_path() { return model_cache() + "/nanodet-3.0.4/nanodet.json"; }
+std::string nanodet_tfjs_path() { return model_cache_dir() + "/nanodet-3.0.4/nanodet.json"; }
 
 std::map<std::string, ParamValue> nanodet_params(const std::string& onnx_path) {
   return {

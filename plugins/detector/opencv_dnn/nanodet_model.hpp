@@ -11,8 +11,15 @@
 
 namespace mcdt::vision {
 
-/// $MCDT_NANODET_ONNX, else <cache>/nanodet_416.onnx with <cache> = $MCDT_MODEL_CACHE,
-/// else ${XDG_CACHE_HOME:-$HOME/.cache}/mcdt/models (the same rule as the fetch script).
+/// The model cache: $MCDT_MODEL_CACHE, else ${XDG_CACHE_HOME:-$HOME/.cache}/mcdt/models
+/// (the same rule as scripts/fetch_nanodet.sh).
+std::string model_cache_dir();
+
+/// "cache:<file>" -> <model cache>/<file> (so a pipeline YAML can name a fetched model on
+/// any machine); any other path unchanged.
+std::string resolve_model_path(const std::string& path);
+
+/// $MCDT_NANODET_ONNX, else <model cache>/nanodet_416.onnx.
 std::string nanodet_onnx_path();
 /// The TF.js original next to it: <cache>/nanodet-3.0.4/nanodet.json.
 std::string nanodet_tfjs_path();

@@ -1,6 +1,7 @@
 #include "opencv_dnn.hpp"
 
 #include "nanodet_decoder.hpp"
+#include "nanodet_model.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -36,7 +37,8 @@ Status check_file(const std::string& path, const char* param) {
 std::vector<ParamSpec> OpenCvDnn::params() {
   return {
       ParamSpec{"model", ParamType::kString, std::nullopt, {}, {}, {}, {},
-                "model weights (required): .caffemodel, .onnx, or any file cv::dnn::readNet reads"},
+                "model weights (required): .caffemodel, .onnx, or any file cv::dnn::readNet reads; "
+                "cache:<file> = <file> in the model cache (scripts/fetch_nanodet.sh)"},
       param_string("config", "", {}, "network description: Caffe .prototxt (empty for ONNX)"),
       param_string("decoder", "auto", {"auto", "ssd", "yolov5", "yolov8", "nanodet"},
           "output layout: ssd [1,1,N,7], yolov5 [1,N,5+C], yolov8 [1,4+C,N], nanodet (per stride [1,N,C] scores + "
@@ -73,8 +75,8 @@ std::vector<ParamSpec> OpenCvDnn::params() {
 }
 
 Status OpenCvDnn::open(const Params& p, const NodeContext&) {
-  model_ = p.get<std::string>("model");
-  const std::string config = p.get<std::string>("config");
+  model_ = resolve_model_path(p.get<std::string>("model"));
+  const std::string config = resolve_model_path(p.get<std::string>("config"));
   MCDT_RETURN_IF_ERROR(check_file(model_, "model"));
   const std::string ext = lower_ext(model_);
   if (ext == ".caffemodel" && config.empty())
