@@ -55,7 +55,7 @@ TEST(SimSsd, EdgeNoiseVariancesMatchTheRoiRelativeModel) {
                          (b.right - 1120) / roi_w};
     for (int k = 0; k < 4; ++k) s[k] += e[k], q[k] += e[k] * e[k];
   }
-  EXPECT_GE(detected, n - 5);  // an inverted box (noise > width) is a miss: ~1e-6 here
+  EXPECT_EQ(detected, n);  // at chance 1 the noise never loses a detection
   const double expected[4] = {0.0014, 0.0045, 0.0039, 0.0035};
   for (int k = 0; k < 4; ++k) {
     const double mean = s[k] / n, var = q[k] / n - mean * mean;
@@ -66,8 +66,7 @@ TEST(SimSsd, EdgeNoiseVariancesMatchTheRoiRelativeModel) {
 }
 
 TEST(SimSsd, DetectionChanceFollowsRelativeHeight) {
-  // Edge noise made negligible: a small box under the paper's ROI-relative noise is often
-  // inverted (a miss); here only the chance function is measured.
+  // Edge noise made negligible: only the chance function is measured.
   auto r = open_detector({{"false_positive_rate", 0.0}, {"rel_var_top", 1e-8}, {"rel_var_bottom", 1e-8},
                           {"rel_var_left", 1e-8}, {"rel_var_right", 1e-8}});
   const double roi_h = 600;
@@ -153,21 +152,50 @@ TEST(SimSsd, RejectsAnInvertedChanceRamp) {
 
 }  // namespace
 
-TEST(SimSsd, NoiseThatInvertsTheBoxIsAMiss) {
-  // Whole 2040 px wide frame, a 60 px wide person: left/right noise sd 127 px.
-  auto r = open_detector({{"false_positive_rate", 0.0}, {"max_detection_chance", 1.0}});
-  int detected = 0;
-  const int n = 2000;
-  for (int i = 0; i < n; ++i) {
-    r.set_input("view", view_with_box(300, 800, 990, 1050), mcdt::Stamp{i, std::uint64_t(i), 1});
-    ASSERT_TRUE(r.process().ok());
-    for (const auto& b : r.last<mcdt::Detections>("detections")->boxes) {
-      EXPECT_GT(b.right, b.left);
-      EXPECT_GT(b.bottom, b.top);
-      ++detected;
+TEST(SimSsd, EdgeNoiseNeverTurnsADetectionIntoAMiss) {
+  // Whole 2040 px wide frame, a 60 px wide person: left/right noise sd 127/121 px, so the
+  // edges cross on about 4 draws in 10. The chance model alone decides occurrence (at
+  // chance 1 every frame has the person's box); crossed edges are put back in order, which
+  // keeps the centre's noise the model's: var(centre) = (var_l + var_r) / 4.
+  // Seeds 1-16; per seed both checks at 4.5 sigma (two-sided 7e-6 each).
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    auto r = open_detector({{"false_positive_rate", 0.0}, {"max_detection_chance", 1.0}}, seed);
+    const int n = 4000;
+    int detected = 0;
+    double s = 0, q = 0;
+    for (int i = 0; i < n; ++i) {
+      r.set_input("view", view_with_box(300, 800, 990, 1050), mcdt::Stamp{i, std::uint64_t(i), 1});
+      ASSERT_TRUE(r.process().ok());
+      for (const auto& b : r.last<mcdt::Detections>("detections")->boxes) {
+        EXPECT_GE(b.right - b.left, 1.0);
+        EXPECT_GE(b.bottom - b.top, 1.0);
+        const double e = (0.5 * (b.left + b.right) - 1020.0) / 2040.0;
+        s += e, q += e * e;
+        ++detected;
+      }
     }
+    EXPECT_EQ(detected, n) << "seed " << seed;
+    const double expected = (0.0039 + 0.0035) / 4, mean = s / n, var = q / n - mean * mean;
+    // Sample variance: relative standard error sqrt(2/n) = 2.2 %; 4.5 sigma = 10 %.
+    EXPECT_NEAR(var / expected, 1.0, 0.10) << "seed " << seed;
+    EXPECT_NEAR(mean, 0.0, 4.5 * std::sqrt(expected / n)) << "seed " << seed;
   }
-  // P(width > 1 px) with width ~ N(60, 127^2 + 120^2) (edges clamped to the image aside).
-  EXPECT_GT(detected, n / 2);
-  EXPECT_LT(detected, n * 3 / 4);
+}
+
+TEST(SimSsd, NoisyBoxOrdersCrossedEdgesAndStaysInsideTheRoi) {
+  const mcdt::RegionOfInterest roi{100, 50, 400, 300, mcdt::RegionOfInterest::Origin::kTrack};
+  const mcdt::Box visible{200, 100, 240, 260};
+  const double sd[4] = {1, 1, 1, 1};
+  // Left pushed 60 px right, right 60 px left: crossed, so put back in order.
+  const double crossed[4] = {0, 0, 60, -60};
+  auto b = mcdt::sim::noisy_box(visible, crossed, sd, roi);
+  EXPECT_DOUBLE_EQ(b.left, 180);
+  EXPECT_DOUBLE_EQ(b.right, 260);
+  EXPECT_DOUBLE_EQ(b.top, 100);
+  EXPECT_DOUBLE_EQ(b.bottom, 260);
+  // Both edges pushed past the ROI's right border: a one-pixel box inside the ROI.
+  const double outside[4] = {0, 0, 1000, 1000};
+  b = mcdt::sim::noisy_box(visible, outside, sd, roi);
+  EXPECT_DOUBLE_EQ(b.right, 500);
+  EXPECT_DOUBLE_EQ(b.left, 499);
 }

@@ -6,9 +6,33 @@
 
 #include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/roi.hpp>
+#include <mcdt/log.hpp>
 #include <mcdt/messages/sim.hpp>
 
 namespace mcdt::sim {
+
+Box noisy_box(const Box& visible, const double noise[4], const double sd[4], const RegionOfInterest& roi,
+              bool* crossed) {
+  const double L = roi.x, T = roi.y, R = roi.x + roi.width, B = roi.y + roi.height;
+  const double top = std::clamp(visible.top + noise[0] * sd[0], T, B);
+  const double bottom = std::clamp(visible.bottom + noise[1] * sd[1], T, B);
+  const double left = std::clamp(visible.left + noise[2] * sd[2], L, R);
+  const double right = std::clamp(visible.right + noise[3] * sd[3], L, R);
+  // Edges that cross are put back in order: the occurrence of a detection is the chance
+  // model's alone (it already holds the misses), the noise only moves edges. Ordering keeps
+  // each edge pair's midpoint, so the centre's noise is the model's.
+  if (crossed) *crossed = right - left < 1.0 || bottom - top < 1.0;
+  Box b{std::min(left, right), std::min(top, bottom), std::max(left, right), std::max(top, bottom)};
+  // A box thinner than a pixel is widened to one pixel about its centre, inside the ROI.
+  auto widen = [](double& lo, double& hi, double min_edge, double max_edge) {
+    if (hi - lo >= 1.0) return;
+    const double c = std::clamp(0.5 * (lo + hi), min_edge + 0.5, max_edge - 0.5);
+    lo = c - 0.5, hi = c + 0.5;
+  };
+  widen(b.left, b.right, L, R);
+  widen(b.top, b.bottom, T, B);
+  return b;
+}
 
 NodeDescriptor SimSsdNode::describe() {
   return NodeDescriptor("sim_ssd", NodeKind::kDetector,
@@ -30,7 +54,8 @@ NodeDescriptor SimSsdNode::describe() {
       .param(param_double("false_positive_rate", 0.02, 0.0, 10.0, "mean false boxes per frame (assumption)"));
 }
 
-Status SimSsdNode::open(const Params& p, const NodeContext&) {
+Status SimSsdNode::open(const Params& p, const NodeContext& context) {
+  name_ = context.node_name;
   rel_var_[0] = p.get<double>("rel_var_top");
   rel_var_[1] = p.get<double>("rel_var_bottom");
   rel_var_[2] = p.get<double>("rel_var_left");
@@ -76,21 +101,24 @@ Status SimSsdNode::process(ProcessContext& ctx) {
   double noise[4];
   for (double& n : noise) n = gauss(rng);
   const double u_score = uni(rng);
+  ++stats_.runs;
 
   if (view->person_in_front) {
     const auto& gt = view->person_box;
     const double vt = std::max(gt.top, T), vb = std::min(gt.bottom, B);
     const double vl = std::max(gt.left, L), vr = std::min(gt.right, R);
     if (vb > vt && vr > vl && (vb - vt) >= min_visible_fraction_ * gt.height()) {
+      ++stats_.visible_in_roi;
       if (u_detect < detection_chance((vb - vt) / roi_h)) {
-        Box b;
-        b.top = std::clamp(vt + noise[0] * std::sqrt(rel_var_[0]) * roi_h, T, B);
-        b.bottom = std::clamp(vb + noise[1] * std::sqrt(rel_var_[1]) * roi_h, T, B);
-        b.left = std::clamp(vl + noise[2] * std::sqrt(rel_var_[2]) * roi_w, L, R);
-        b.right = std::clamp(vr + noise[3] * std::sqrt(rel_var_[3]) * roi_w, L, R);
+        const double sd[4] = {std::sqrt(rel_var_[0]) * roi_h, std::sqrt(rel_var_[1]) * roi_h,
+                              std::sqrt(rel_var_[2]) * roi_w, std::sqrt(rel_var_[3]) * roi_w};
+        bool crossed = false;
+        Box b = noisy_box(Box{vl, vt, vr, vb}, noise, sd, out.roi, &crossed);
+        stats_.edges_crossed += crossed;
         b.score = static_cast<float>(0.5 + 0.5 * u_score);
         b.class_id = 15;  // VOC person
-        if (b.bottom - b.top > 1.0 && b.right - b.left > 1.0) out.boxes.push_back(b);
+        out.boxes.push_back(b);
+        ++stats_.detected;
       }
     }
   }
@@ -108,6 +136,19 @@ Status SimSsdNode::process(ProcessContext& ctx) {
   }
   ctx.emit("detections", std::move(out));
   return OkStatus();
+}
+
+void SimSsdNode::close() {
+  // The NND decomposition: runs, how many had the person visible in the ROI, how many of
+  // those the chance model detected, and how many of those had crossed edges (a miss under
+  // the earlier model that dropped them). mcdt run -v shows it.
+  const auto pct = [](std::uint64_t a, std::uint64_t b) { return b ? 100.0 * double(a) / double(b) : 0.0; };
+  mcdt::logf(mcdt::LogLevel::kInfo,
+             "%s: sim_ssd: %llu runs, person visible in the ROI %.1f %%, detected %.1f %% of those (%.1f %% of runs); "
+             "edges crossed (reordered, kept) in %.1f %% of detections\n",
+             name_.c_str(), (unsigned long long)stats_.runs, pct(stats_.visible_in_roi, stats_.runs),
+             pct(stats_.detected, stats_.visible_in_roi), pct(stats_.detected, stats_.runs),
+             pct(stats_.edges_crossed, stats_.detected));
 }
 
 }  // namespace mcdt::sim

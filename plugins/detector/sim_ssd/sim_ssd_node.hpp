@@ -1,9 +1,20 @@
 #pragma once
 
+#include <cstdint>
+#include <string>
+
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::sim {
+
+/// The detected box: the visible true box with the edge noise `noise[i] * sd[i]` (top,
+/// bottom, left, right), cut to the ROI, crossed edges put back in order and widened to at
+/// least one pixel. A detection that the chance model drew is never lost to its noise.
+/// `crossed`, when given, says whether the noisy edges crossed (or came within a pixel).
+Box noisy_box(const Box& visible, const double noise[4], const double sd[4], const RegionOfInterest& roi,
+              bool* crossed = nullptr);
 
 /// A simulated SSD300 person detector driven by the ground truth and the ROI it is given.
 ///
@@ -27,6 +38,7 @@ class SimSsdNode : public Node {
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;
+  void close() override;
 
   /// Detection chance for a person whose visible height is `relative_height` of the ROI.
   double detection_chance(double relative_height) const;
@@ -36,6 +48,10 @@ class SimSsdNode : public Node {
   double zero_at_ = 0.10, full_at_ = 0.30, max_chance_ = 0.95;
   double fp_rate_ = 0.02;
   double min_visible_fraction_ = 0.3;
+  std::string name_;
+  struct {
+    std::uint64_t runs = 0, visible_in_roi = 0, detected = 0, edges_crossed = 0;
+  } stats_;
 };
 
 }  // namespace mcdt::sim
