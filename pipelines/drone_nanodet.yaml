@@ -11,7 +11,9 @@
 #     100-132 ms; docs/results-vision.md), fixed so deterministic runs are reproducible;
 #     in realtime mode delete it to leave the node's real cost.
 #   - box_to_world's edge noise is NanoDet's own, measured on rendered frames
-#     (build/bin/mcdt_detector_noise --detector nanodet, two-term fit; docs/results-vision.md).
+#     (build/bin/mcdt_detector_noise --detector nanodet --frames 400, two-term fit:
+#     person-relative, sd 1.3 / 1.2 % of the box height (top / bottom), 6 / 12 % of its
+#     width (left / right); docs/results-vision.md).
 #   - everything else is drone_hog.yaml (camera at 10 Hz, camera_out for b2w / roi).
 pipeline: drone_nanodet
 nodes:
@@ -43,9 +45,10 @@ nodes:
   # Step 1b: boxes -> world measurements with covariance, self-pose bias removed.
   - name: b2w
     plugin: box_to_world
-    params: {edge_rel_var_top: 0.00017, edge_rel_var_bottom: 0.0, edge_rel_var_left: 0.0, edge_rel_var_right: 0.00001,
-             edge_box_rel_var_top: 0.00119, edge_box_rel_var_bottom: 0.00068,
-             edge_box_rel_var_left: 0.00392, edge_box_rel_var_right: 0.00365}
+    # NanoDet's own edge noise: mcdt_detector_noise --detector nanodet --frames 400, two-term fit
+    params: {edge_rel_var_top: 0.0, edge_rel_var_bottom: 0.0, edge_rel_var_left: 0.0, edge_rel_var_right: 0.00013,
+             edge_box_rel_var_top: 0.00017, edge_box_rel_var_bottom: 0.00015,
+             edge_box_rel_var_left: 0.00390, edge_box_rel_var_right: 0.01552}
     inputs:
       detections: detector.detections
       # every pose enters a short history: a frame is projected with the pose at its

@@ -20,18 +20,15 @@
 #include <mcdt/detector.hpp>
 #include <mcdt/vision/render.hpp>
 
+#include "cpu_time.hpp"
 #include "nanodet_detector.hpp"
 #include "rendered_shots.hpp"
 
 namespace {
 
-using namespace mcdt;
+using mcdt::benchvision::cpu_now;
 
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+using namespace mcdt;
 
 struct Panel {
   cv::Mat image;

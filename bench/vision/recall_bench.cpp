@@ -47,20 +47,17 @@
 #include <mcdt/vision/roi_crop.hpp>
 #include <mcdt/vision/tiling.hpp>
 
+#include "cpu_time.hpp"
 #include "nanodet_detector.hpp"
 #include "rendered_shots.hpp"
 
 namespace {
 
+using mcdt::benchvision::cpu_now;
+
 using namespace mcdt;
 using benchvision::Hog;
 using benchvision::reference_camera;
-
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 struct Tally {
   int hits = 0, frames = 0, fps = 0;

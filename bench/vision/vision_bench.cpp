@@ -14,11 +14,11 @@
 // width, scaled with the width), 8 m altitude, 45 deg down, person 8 m ahead.
 //
 // Single-threaded OpenCV (cv::setNumThreads(1)) so figures compare across machines.
-#include <filesystem>
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 #include <map>
 
 #include <opencv2/core.hpp>
@@ -29,21 +29,18 @@
 #include <mcdt/vision/roi_crop.hpp>
 #include <mcdt/vision/tiling.hpp>
 
+#include "cpu_time.hpp"
 #include "hog_people.hpp"
 #include "nanodet_detector.hpp"
 
 namespace {
 
+using mcdt::benchvision::cpu_now;
+
 using namespace mcdt;
 
 /// Thread CPU time, s: immune to the other processes of a shared machine (OpenCV runs
 /// single-threaded here, so the thread's time is all the work).
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 const cv::Size kRes[] = {{640, 480}, {2040, 1086}, {3840, 2160}, {7680, 4320}};
 
 const cv::Mat& frame(int r) {
