@@ -201,6 +201,7 @@ class Converter:
         return Tensor(out[0], NHWC_IN_NCHW)
 
     def output_name(self, value):
+        """cls_strideS for the 80 COCO class scores, reg_strideS for the box distributions."""
         n, count, channels = value.shape
         h, w = self.g.input_shapes[0][2:]
         stride = int(round(math.sqrt(h * w / count)))

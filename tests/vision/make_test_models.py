@@ -2,7 +2,8 @@
 """Writes the tiny ONNX detectors the opencv_dnn tests run (no weights downloaded).
 
 Each model is  input [1,3,H,W] -> GlobalAveragePool -> 1x1 Conv (zero weights, the bias
-holds the detections) -> Reshape to the detector's output layout.  Whatever the image,
+holds the detections) -> Reshape to the detector's output layout (nanodet_test: Split into
+the six outputs of a NanoDet head, each reshaped).  Whatever the image,
 the output is the bias: known detections that the decoders must reproduce.
 
 usage: make_test_models.py OUTDIR
