@@ -6,26 +6,11 @@
 #include "mcdt/detector.hpp"
 #include "mcdt/messages/frame.hpp"
 #include "mcdt/vision/boxes.hpp"
+#include "mcdt/vision/encoding.hpp"
 
 namespace mcdt {
 
 namespace {
-
-Status to_bgr(const cv::Mat& in, const std::string& encoding, cv::Mat& out) {
-  if (encoding == "bgr8" || encoding.empty()) {
-    if (in.type() != CV_8UC3) return InvalidArgument("frame says bgr8 but the image is not 8-bit, 3 channels");
-    out = in;
-  } else if (encoding == "rgb8") {
-    if (in.type() != CV_8UC3) return InvalidArgument("frame says rgb8 but the image is not 8-bit, 3 channels");
-    cv::cvtColor(in, out, cv::COLOR_RGB2BGR);
-  } else if (encoding == "mono8") {
-    if (in.type() != CV_8UC1) return InvalidArgument("frame says mono8 but the image is not 8-bit, 1 channel");
-    cv::cvtColor(in, out, cv::COLOR_GRAY2BGR);
-  } else {
-    return InvalidArgument("unsupported frame encoding '" + encoding + "': expected bgr8, rgb8 or mono8");
-  }
-  return OkStatus();
-}
 
 std::string describe_roi(const RegionOfInterest& r) {
   return "ROI [" + std::to_string(int(r.x)) + ", " + std::to_string(int(r.y)) + ", " + std::to_string(int(r.width)) +
@@ -57,7 +42,7 @@ Result<DetectorRunResult> run_detector(Detector& detector, const cv::Mat& image,
     auto crop = vision::crop_and_resize(image, roi, spec);
     if (!crop) return crop.status();
     cv::Mat input;
-    MCDT_RETURN_IF_ERROR(to_bgr(crop->input, encoding, input));
+    MCDT_RETURN_IF_ERROR(vision::to_bgr8(crop->input, encoding, input));
     auto boxes = detector.detect(input);
     ++res.detector_calls;
     if (!boxes) return boxes.status().with_context(describe_roi(roi));

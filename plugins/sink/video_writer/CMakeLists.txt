@@ -1,0 +1,5 @@
+add_library(mcdt_video_writer_nodes STATIC video_writer_node.cpp frame_annotator.cpp video_output.cpp)
+target_link_libraries(mcdt_video_writer_nodes PUBLIC mcdt::sdk)
+target_include_directories(mcdt_video_writer_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(mcdt_video_writer_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mcdt_add_plugin(mcdt_video_writer SOURCES plugin.cpp LIBRARIES mcdt_video_writer_nodes)
