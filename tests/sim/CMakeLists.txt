@@ -6,4 +6,4 @@ mcdt_add_gtest(mcdt_sim_nodes_test
 mcdt_add_gtest(mcdt_fleet_test SOURCES fleet_test.cpp)
 add_dependencies(mcdt_fleet_test mcdt_sim_world mcdt_sim_ssd mcdt_link mcdt_formation mcdt_box_to_world
                  mcdt_ekf_decel mcdt_active_roi mcdt_full_frame mcdt_spbc mcdt_no_bias mcdt_sim_camera
-                 mcdt_hog_people mcdt_demo)
+                 mcdt_hog_people mcdt_demo mcdt_video_writer)
