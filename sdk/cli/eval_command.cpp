@@ -1,5 +1,7 @@
 #include "eval_command.hpp"
 
+#include "progress.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -58,19 +60,13 @@ int run_eval(const EvalArgs& args) {
   const int total = static_cast<int>(spec.scenarios.size() * spec.datasets.size()) * spec.seeds;
   fmt::print(stderr, "[mcdt eval] {}: {} runs of {:.0f} s on {} thread{}\n", spec.name, total, spec.duration_s, jobs,
              jobs == 1 ? "" : "s");
-  const bool tty = isatty(fileno(stderr)) != 0;
+  ProgressLine line(isatty(fileno(stderr)) != 0);
   const auto t0 = std::chrono::steady_clock::now();
-  auto progress = [&](int done, int all) {
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int width = 30, filled = all ? width * done / all : width;
-    const std::string bar = std::string(filled, '#') + std::string(width - filled, '.');
-    if (tty)
-      fmt::print(stderr, "\r\033[K[{}] {}/{} runs, {:.0f} s", bar, done, all, wall);
-    else if (done == all || done % std::max(1, all / 10) == 0)
-      fmt::print(stderr, "[mcdt eval] {}/{} runs, {:.0f} s\n", done, all, wall);
-  };
-  auto runs = eval::run_all(spec, jobs, args.out_dir + "/flights", progress, args.plugin_paths);
-  if (tty) fmt::print(stderr, "\n");
+  auto progress = [&](int done, int all) { line.update(done, all, "runs"); };
+  auto runs = eval::run_all(spec, jobs, args.out_dir + "/flights", progress, args.plugin_paths, args.out_dir);
+  line.finish();
+  fmt::print(stderr, "[mcdt eval] {} runs in {}\n", total,
+             duration_text(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
 
   if (auto st = eval::write_report(spec, runs, args.out_dir); !st.ok()) {
     fmt::print(stderr, "error: {}\n", st.message());
@@ -84,7 +80,7 @@ int run_eval(const EvalArgs& args) {
     }
   std::ifstream md(args.out_dir + "/results.md");
   std::cout << md.rdbuf() << std::flush;
-  fmt::print(stderr, "[mcdt eval] wrote {}/results.md, results.csv and plots/\n", args.out_dir);
+  fmt::print(stderr, "[mcdt eval] wrote {0}/index.html, {0}/results.md, results.csv, plots/ and maps/\n", args.out_dir);
   return failed ? 2 : 0;
 }
 

@@ -1,7 +1,7 @@
 // mcdt: the command line tool.
 //
 //   mcdt run FILE [--seed N] [--duration S] [--mode deterministic|realtime] [--overlay FILE]...
-//                 [--plugin-path DIR]...
+//                 [--plugin-path DIR]... [--report DIR]
 //   mcdt validate FILE [--overlay FILE]... [--plugin-path DIR]...
 //   mcdt plugins [--plugin-path DIR]...
 //   mcdt inspect TYPE [--plugin-path DIR]...
@@ -34,6 +34,8 @@
 #include <mcdt/version.hpp>
 
 #include "eval_command.hpp"
+#include "progress.hpp"
+#include "report_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -263,7 +265,7 @@ void print_summary(const mcdt::RunSummary& s) {
 }
 
 int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_t> seed, std::optional<double> duration,
-            const std::string& mode) {
+            const std::string& mode, const std::string& report_dir) {
   auto reg = std::make_shared<mcdt::PluginRegistry>();
   if (!load_plugins(*reg, c)) return 1;
   mcdt::Diagnostics diags;
@@ -293,16 +295,28 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
     return 1;
   }
   mcdt::Engine& e = **engine;
+  std::unique_ptr<mcdt::cli::RunReport> report;
+  if (!report_dir.empty()) {
+    auto r = mcdt::cli::RunReport::attach(e, report_dir);
+    if (!r) {
+      fmt::print(stderr, "error: {}\n", r.status().message());
+      return 1;
+    }
+    report = std::move(*r);
+  }
   const bool tty = isatty(fileno(stderr)) != 0;
   bool progress_shown = false;
+  mcdt::cli::ProgressLine line(tty);
   if (tty) {
     e.set_progress_callback(
-        [&progress_shown](const mcdt::Progress& p) {
+        [&progress_shown, &line](const mcdt::Progress& p) {
           const double sim = mcdt::seconds(p.now);
           const double speed = p.wall_seconds > 0 ? sim / p.wall_seconds : 0.0;
-          std::string total = p.duration ? fmt::format(" / {:.2f}", mcdt::seconds(*p.duration)) : std::string();
-          fmt::print(stderr, "\r\033[K[mcdt] sim {:.2f}{} s | wall {:.1f} s | x{:.1f}", sim, total, p.wall_seconds,
-                     speed);
+          if (p.duration) {
+            line.update(std::round(sim * 10) / 10, mcdt::seconds(*p.duration), fmt::format("s simulated (x{:.1f})", speed));
+            return;
+          }
+          fmt::print(stderr, "\r\033[K[mcdt] sim {:.2f} s | wall {:.1f} s | x{:.1f}", sim, p.wall_seconds, speed);
           std::fflush(stderr);
           progress_shown = true;
         },
@@ -316,6 +330,10 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (progress_shown) fmt::print(stderr, "\r\033[K");
+  line.finish();
+  if (report) {
+    if (mcdt::Status st = report->write(); !st.ok()) fmt::print(stderr, "error: {}\n", st.message());
+  }
 
   std::fflush(stdout);
   fmt::print("\n");
@@ -360,6 +378,9 @@ int main(int argc, char** argv) {
   run->add_option("--overlay", common.overlays, "Apply an overlay file (an ablation) after loading; repeatable")
       ->type_name("FILE")
       ->allow_extra_args(false);
+  std::string report_dir;
+  run->add_option("--report", report_dir, "Write top-down maps (SVG) of a simulated fleet run into DIR")
+      ->type_name("DIR");
   add_common(run, common);
 
   auto* validate = app.add_subcommand("validate", "Only load and validate a file; print every diagnostic");
@@ -399,7 +420,7 @@ int main(int argc, char** argv) {
   mcdt::set_log_level(verbose ? mcdt::LogLevel::kDebug : quiet ? mcdt::LogLevel::kError : mcdt::LogLevel::kWarning);
   spdlog::set_pattern("[%l] %v");
 
-  if (*run) return cmd_run(file, common, seed, duration, mode);
+  if (*run) return cmd_run(file, common, seed, duration, mode, report_dir);
   if (*validate) return cmd_validate(file, common);
   if (*plugins) return cmd_plugins(common);
   if (*inspect) return cmd_inspect(type, common);

@@ -13,6 +13,8 @@
 #include "mcdt/config.hpp"
 #include "mcdt/engine.hpp"
 #include "mcdt/eval/metrics.hpp"
+#include "mcdt/eval/run_recorder.hpp"
+#include "report_sections.hpp"
 #include "mcdt/messages/detections.hpp"
 #include "mcdt/messages/sim.hpp"
 #include "mcdt/messages/track.hpp"
@@ -32,30 +34,6 @@ std::string absolute_from(const std::string& base_file, const std::string& rel) 
   if (p.is_relative()) p = fs::path(base_file).parent_path() / p;
   return fs::weakly_canonical(p).string();
 }
-
-/// Truth positions in time order; nearest sample lookup.
-class TruthHistory {
- public:
-  void add(TimeNs t, const Eigen::Vector3d& p) { samples_.emplace_back(t, p); }
-  std::optional<Eigen::Vector3d> at(TimeNs t) const {
-    if (samples_.empty()) return std::nullopt;
-    auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
-                               [](const auto& s, TimeNs v) { return s.first < v; });
-    if (it == samples_.end()) return samples_.back().second;
-    if (it != samples_.begin() && (t - std::prev(it)->first) < (it->first - t)) --it;
-    return it->second;
-  }
-
- private:
-  std::vector<std::pair<TimeNs, Eigen::Vector3d>> samples_;
-};
-
-struct Collected {
-  std::vector<Eigen::Vector3d> estimates, truth;
-  std::vector<Eigen::Matrix3d> covariances;
-  std::vector<double> times;
-  std::vector<int> robot_index;
-};
 
 // chi-square(3) two-sided 95 % band for one sample.
 constexpr double kChi3Low = 0.2158, kChi3High = 9.3484;
@@ -167,6 +145,12 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
     world->params.set("record_flight", flight.record);
     world->params.set("replay_flight", flight.replay);
   }
+  if (!flight.frames.empty())
+    for (auto& n : spec->nodes)
+      if (n.type == "video_writer") {
+        n.params.set("path", flight.frames);
+        n.params.set("format", std::string("png"));
+      }
   EngineOptions options;
   options.seed = seed;
   options.duration = from_seconds(eval.duration_s);
@@ -178,65 +162,64 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
   }
   Engine& e = **engine;
 
-  TruthHistory truth;
-  Collected c;
-  out.robots.resize(dataset.evaluate.size());
-  auto check = [&](Status st) {
-    if (!st.ok() && out.status.ok()) out.status = st;
-  };
-  check(e.subscribe(eval.truth_port, [&](const Packet& p) {
-    if (const auto* g = p.get<GroundTruth>()) truth.add(p.stamp().capture_time, g->person_position);
-  }));
-  for (std::size_t i = 0; i < dataset.evaluate.size(); ++i) {
-    const std::string& robot = dataset.evaluate[i];
-    out.robots[i].robot = robot;
-    check(e.subscribe(robot + "/" + eval.track_port, [&c, i](const Packet& p) {
-      const auto* t = p.get<Track>();
-      if (!t || !t->initialized) return;
-      c.estimates.push_back(t->state.head<3>());
-      c.covariances.push_back(t->covariance.topLeftCorner<3, 3>());
-      c.times.push_back(seconds(t->time));
-      c.robot_index.push_back(static_cast<int>(i));
-    }));
-    check(e.subscribe(robot + "/" + eval.detections_port, [&out, i](const Packet& p) {
-      const auto* d = p.get<Detections>();
-      if (!d) return;
-      ++out.robots[i].attempts;
-      if (!d->boxes.empty()) ++out.robots[i].positives;
-    }));
+  RunRecorder recorder;
+  const RecorderPorts ports{eval.truth_port, eval.track_port, eval.detections_port};
+  if (Status st = recorder.attach(e, dataset.evaluate, ports); !st.ok()) {
+    out.status = st;
+    return out;
   }
-  if (!out.status.ok()) return out;
   RunSummary summary = e.run();
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!summary.status.ok()) {
     out.status = summary.status;
     return out;
   }
-  for (double t : c.times) {
-    auto g = truth.at(from_seconds(t));
-    c.truth.push_back(g ? *g : Eigen::Vector3d::Constant(std::nan("")));
+  std::vector<Eigen::Vector3d> estimates, truth;
+  std::vector<Eigen::Matrix3d> covariances;
+  for (const auto& est : recorder.estimates()) {
+    estimates.push_back(est.position);
+    covariances.push_back(est.covariance);
+    auto g = recorder.truth_at(from_seconds(est.time));
+    truth.push_back(g ? *g : Eigen::Vector3d::Constant(std::nan("")));
   }
-  out.samples = c.estimates.size();
-  if (c.estimates.empty()) {
+  out.robots.resize(dataset.evaluate.size());
+  for (std::size_t i = 0; i < dataset.evaluate.size(); ++i)
+    out.robots[i] = {dataset.evaluate[i], recorder.attempts(int(i)), recorder.positives(int(i))};
+  out.trace = recorder.trace(0);
+  out.samples = estimates.size();
+  if (estimates.empty()) {
     out.status = Unavailable("no initialized track estimate was produced by " + dataset.evaluate.front());
     return out;
   }
-  ReferenceErrors ref = scenario.reference == Reference::kSquare ? fit_square(c.estimates, scenario.square_side).errors
-                                                                  : mean_point_errors(c.estimates);
-  ReferenceErrors tru = truth_errors(c.estimates, c.truth);
+  ReferenceErrors ref;
+  if (scenario.reference == Reference::kSquare) {
+    SquareFit fit = fit_square(estimates, scenario.square_side);
+    ref = fit.errors;
+    out.trace.reference_center = fit.square.center;
+    out.trace.reference_z = fit.square.z;
+    out.trace.reference_side = fit.square.side;
+  } else {
+    ref = mean_point_errors(estimates);
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (const auto& p : estimates) m += p / double(estimates.size());
+    out.trace.reference_center = m.head<2>();
+    out.trace.reference_z = m.z();
+  }
+  ReferenceErrors tru = truth_errors(estimates, truth);
   out.mse_2d = mean_square(ref.errors_2d);
   out.mse_3d = mean_square(ref.errors_3d);
   out.mse_2d_truth = mean_square(tru.errors_2d);
   out.mse_3d_truth = mean_square(tru.errors_3d);
-  const auto nees = position_nees(c.estimates, c.covariances, c.truth);
+  const auto nees = position_nees(estimates, covariances, truth);
   out.nees = mean(nees);
   out.nees_in_band = nees.empty() ? 0.0
                                   : double(std::count_if(nees.begin(), nees.end(), [](double v) {
                                       return v >= kChi3Low && v <= kChi3High;
                                     })) / double(nees.size());
-  for (std::size_t k = 0; k < c.estimates.size(); ++k) {
-    if (c.robot_index[k] != 0) continue;
-    out.time.push_back(c.times[k]);
+  for (std::size_t k = 0; k < estimates.size(); ++k) {
+    const auto& est = recorder.estimates()[k];
+    if (est.robot != 0) continue;
+    out.time.push_back(est.time);
     out.error_3d_reference.push_back(ref.errors_3d[k]);
     out.error_3d_truth.push_back(tru.errors_3d[k]);
   }
@@ -245,7 +228,7 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
 
 std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std::string& flight_dir,
                                 const std::function<void(int, int)>& progress,
-                                const std::vector<std::string>& plugin_dirs) {
+                                const std::vector<std::string>& plugin_dirs, const std::string& report_dir) {
   // One job per scenario and seed: its online datasets, then its offline ones.
   struct Job {
     const ScenarioSpec* scenario;
@@ -277,6 +260,9 @@ std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std:
         FlightFiles flight;
         if (!order[k]->replay_online_flight && !recorded) flight.record = file, recorded = true;
         if (order[k]->replay_online_flight) flight.replay = file;
+        if (!report_dir.empty())
+          flight.frames = (fs::path(report_dir) / report::frames_folder(job.scenario->name, order[k]->name, job.seed))
+                              .string();
         RunOutcome& r = results[j * order.size() + k];
         r = run_one(eval, *job.scenario, *order[k], job.seed, flight, plugin_dirs);
         const int d = ++done;

@@ -1,12 +1,11 @@
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <set>
 #include <sstream>
 
 #include "mcdt/eval/experiment.hpp"
-#include "mcdt/eval/svg_plot.hpp"
+#include "mcdt/eval/map_plot.hpp"
+#include "report_sections.hpp"
 
 namespace fs = std::filesystem;
 
@@ -14,122 +13,80 @@ namespace mcdt::eval {
 
 namespace {
 
-struct Spread {
-  double mean = 0, stddev = 0;
-  int n = 0;
-};
+Status write_file(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) return Unavailable("cannot write " + path.string());
+  return OkStatus();
+}
 
-Spread spread(const std::vector<double>& v) {
-  Spread s;
-  s.n = static_cast<int>(v.size());
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x;
-  s.mean /= s.n;
-  if (s.n > 1) {
-    double q = 0;
-    for (double x : v) q += (x - s.mean) * (x - s.mean);
-    s.stddev = std::sqrt(q / (s.n - 1));
+Status write_csv(const std::vector<RunOutcome>& runs, const fs::path& path) {
+  std::ostringstream csv;
+  csv << "scenario,dataset,seed,status,samples,mse_2d,mse_3d,mse_2d_truth,mse_3d_truth,nees,nees_in_band,"
+         "robot,nnd_percent,attempts,positives,wall_s\n";
+  for (const auto& r : runs)
+    for (const auto& rb : r.robots)
+      csv << r.scenario << ',' << r.dataset << ',' << r.seed << ',' << (r.status.ok() ? "ok" : "failed") << ','
+          << r.samples << ',' << r.mse_2d << ',' << r.mse_3d << ',' << r.mse_2d_truth << ',' << r.mse_3d_truth << ','
+          << r.nees << ',' << r.nees_in_band << ',' << rb.robot << ',' << rb.nnd() << ',' << rb.attempts << ','
+          << rb.positives << ',' << r.wall_seconds << '\n';
+  return write_file(path, csv.str());
+}
+
+std::string markdown_table(const report::Table& t) {
+  std::string md = "|";
+  for (const auto& h : t.header) md += " " + h + " |";
+  md += "\n|";
+  for (std::size_t i = 0; i < t.header.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& row : t.rows) {
+    md += "|";
+    for (const auto& c : row) md += " " + c + " |";
+    md += "\n";
   }
-  return s;
+  return md;
 }
 
-std::string fmt(const Spread& s, int precision = 3) {
-  if (s.n == 0) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f ± %.*f", precision, s.mean, precision, s.stddev);
-  return buf;
-}
-
-std::string fmt(double v, int precision = 3) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
-
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
-  return o;
+/// Per run a top-down map; per scenario and seed the drones' angular separation.
+Status write_maps(const std::vector<RunOutcome>& runs, const fs::path& out) {
+  std::set<std::string> separations;
+  for (const auto& r : runs) {
+    if (r.trace.truth.empty()) continue;  // failed before it ran
+    const std::string title = r.scenario + " / " + r.dataset + " / seed " + std::to_string(r.seed);
+    MCDT_RETURN_IF_ERROR(write_file(out / report::map_file(r), top_down_map_svg(r.trace, title)));
+    if (separations.insert(report::separation_file(r)).second)
+      MCDT_RETURN_IF_ERROR(write_file(
+          out / report::separation_file(r),
+          angular_separation_plot(r.trace, "Drones' angular separation, " + r.scenario + " / seed " +
+                                               std::to_string(r.seed) + " (" + r.dataset + " flight)")
+              .to_svg()));
+  }
+  return OkStatus();
 }
 
 }  // namespace
 
 Status write_report(const EvaluationSpec& eval, const std::vector<RunOutcome>& runs, const std::string& out_dir) {
+  const fs::path out(out_dir);
   std::error_code ec;
-  fs::create_directories(fs::path(out_dir) / "plots", ec);
-  if (ec) return Unavailable("cannot create " + out_dir + ": " + ec.message());
-
-  {  // One CSV row per run.
-    std::ofstream csv(fs::path(out_dir) / "results.csv");
-    if (!csv) return Unavailable("cannot write " + out_dir + "/results.csv");
-    csv << "scenario,dataset,seed,status,samples,mse_2d,mse_3d,mse_2d_truth,mse_3d_truth,nees,nees_in_band,"
-           "robot,nnd_percent,attempts,positives,wall_s\n";
-    for (const auto& r : runs)
-      for (const auto& rb : r.robots)
-        csv << r.scenario << ',' << r.dataset << ',' << r.seed << ',' << (r.status.ok() ? "ok" : "failed") << ','
-            << r.samples << ',' << r.mse_2d << ',' << r.mse_3d << ',' << r.mse_2d_truth << ',' << r.mse_3d_truth << ','
-            << r.nees << ',' << r.nees_in_band << ',' << rb.robot << ',' << rb.nnd() << ',' << rb.attempts << ','
-            << rb.positives << ',' << r.wall_seconds << '\n';
+  for (const char* sub : {"plots", "maps"}) {
+    fs::create_directories(out / sub, ec);
+    if (ec) return Unavailable("cannot create " + (out / sub).string() + ": " + ec.message());
   }
-
-  std::ostringstream md;
-  md << "# Results: " << eval.name << "\n\n"
-     << runs.size() << " runs: " << eval.scenarios.size() << " scenarios x " << eval.datasets.size()
-     << " datasets x " << eval.seeds << " seeds (from " << eval.first_seed << "), " << eval.duration_s
-     << " s simulated each. Mean ± standard deviation over seeds. MSE in m², against the paper's reference "
-        "(mean point / fitted square) and against the simulator's truth. NND in %. NEES: mean position NEES "
-        "(3 = consistent) and the share of samples in the two-sided 95 % chi²(3) band.\n\n";
-  for (const auto& sc : eval.scenarios) {
-    md << "## " << sc.name << " (" << (sc.reference == Reference::kSquare ? "fitted square" : "mean point")
-       << ")\n\n| dataset | MSE 2D | MSE 3D | paper 2D | paper 3D | NND | paper NND | MSE 2D truth | MSE 3D truth "
-          "| NEES | in band | failed |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    LinePlot plot{"Error over time, " + sc.name + " (seed " + std::to_string(eval.first_seed) +
-                      ", first evaluated robot), distance to the paper's reference",
-                  "time (s)", "3D error (m)", {}};
-    LinePlot plot_truth{"Error over time, " + sc.name + ", distance to the truth", "time (s)", "3D error (m)", {}};
-    for (const auto& ds : eval.datasets) {
-      std::vector<double> m2, m3, t2, t3, nees, band;
-      std::map<std::string, std::vector<double>> nnd;
-      int failed = 0;
-      std::string first_error;
-      for (const auto& r : runs) {
-        if (r.scenario != sc.name || r.dataset != ds.name) continue;
-        if (!r.status.ok()) {
-          if (first_error.empty()) first_error = r.status.message();
-          ++failed;
-          continue;
-        }
-        m2.push_back(r.mse_2d), m3.push_back(r.mse_3d), t2.push_back(r.mse_2d_truth), t3.push_back(r.mse_3d_truth);
-        nees.push_back(r.nees), band.push_back(100.0 * r.nees_in_band);
-        for (const auto& rb : r.robots) nnd[rb.robot].push_back(rb.nnd());
-        if (r.seed == eval.first_seed) {
-          plot.series.push_back({ds.name, r.time, r.error_3d_reference});
-          plot_truth.series.push_back({ds.name, r.time, r.error_3d_truth});
-        }
-      }
-      std::string nnd_text, paper_nnd, paper2 = "-", paper3 = "-";
-      for (const auto& [robot, v] : nnd) nnd_text += (nnd_text.empty() ? "" : ", ") + robot + " " + fmt(spread(v), 1);
-      auto ps = eval.paper.find(sc.name);
-      if (ps != eval.paper.end()) {
-        auto pr = ps->second.find(ds.name);
-        if (pr != ps->second.end()) {
-          paper2 = fmt(pr->second.mse_2d), paper3 = fmt(pr->second.mse_3d);
-          for (const auto& n : pr->second.nnd) paper_nnd += (paper_nnd.empty() ? "" : ", ") + (n ? fmt(*n, 1) : "-");
-        }
-      }
-      md << "| " << ds.name << " | " << fmt(spread(m2)) << " | " << fmt(spread(m3)) << " | " << paper2 << " | "
-         << paper3 << " | " << (nnd_text.empty() ? "-" : nnd_text) << " | " << (paper_nnd.empty() ? "-" : paper_nnd)
-         << " | " << fmt(spread(t2)) << " | " << fmt(spread(t3)) << " | " << fmt(spread(nees), 2) << " | "
-         << fmt(spread(band), 1) << " % | " << failed << " |\n";
-      if (!first_error.empty()) md << "\n> " << ds.name << ": first failure: " << first_error << "\n\n";
-    }
-    const std::string base = "plots/error_" + slug(sc.name);
-    std::ofstream(fs::path(out_dir) / (base + ".svg")) << plot.to_svg();
-    std::ofstream(fs::path(out_dir) / (base + "_truth.svg")) << plot_truth.to_svg();
-    md << "\n![" << sc.name << "](" << base << ".svg)\n\n![" << sc.name << " truth](" << base << "_truth.svg)\n\n";
+  MCDT_RETURN_IF_ERROR(write_csv(runs, out / "results.csv"));
+  const auto sections = report::build_sections(eval, runs);
+  std::string md = "# Results: " + eval.name + "\n\n" + report::summary_text(eval, runs.size()) + "\n\n";
+  for (const auto& s : sections) {
+    md += "## " + s.name + " (" + s.reference + ")\n\n" + markdown_table(s.table);
+    for (const auto& f : s.failures) md += "\n> " + f + "\n\n";
+    MCDT_RETURN_IF_ERROR(write_file(out / s.plot_file, s.error.to_svg()));
+    MCDT_RETURN_IF_ERROR(write_file(out / s.plot_truth_file, s.error_truth.to_svg()));
+    md += "\n![" + s.name + "](" + s.plot_file + ")\n\n![" + s.name + " truth](" + s.plot_truth_file + ")\n\n";
   }
-  std::ofstream(fs::path(out_dir) / "results.md") << md.str();
-  return OkStatus();
+  md += "Top-down maps of every run: `maps/`; everything in one page: `index.html`.\n";
+  MCDT_RETURN_IF_ERROR(write_file(out / "results.md", md));
+  MCDT_RETURN_IF_ERROR(write_maps(runs, out));
+  return report::write_html(eval, runs, sections, out_dir);
 }
 
 }  // namespace mcdt::eval

@@ -1,5 +1,7 @@
 #include "mcdt/eval/svg_plot.hpp"
 
+#include "svg_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,29 +9,8 @@
 
 namespace mcdt::eval {
 
-namespace {
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
-/// A "nice" tick step (1, 2 or 5 times a power of ten) for about `count` ticks.
-double nice_step(double span, int count) {
-  if (!(span > 0)) return 1.0;
-  const double raw = span / count;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  return mag * (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10);
-}
-}  // namespace
+using svg::escape;
+using svg::nice_step;
 
 std::string LinePlot::to_svg() const {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = 0, y1 = -x0;
@@ -70,7 +51,7 @@ std::string LinePlot::to_svg() const {
     << escape(y_label) << "</text>\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
-    const char* color = kColors[k % (sizeof(kColors) / sizeof(kColors[0]))];
+    const char* color = svg::colour(k);
     o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.2\" points=\"";
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) o << X(s.x[i]) << ',' << Y(s.y[i]) << ' ';

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "mcdt/eval/run_recorder.hpp"
 #include "mcdt/status.hpp"
 
 namespace mcdt::eval {
@@ -96,6 +97,8 @@ struct RunOutcome {
   std::vector<RobotScore> robots;
   /// Error over time of the first evaluated robot's track (for the plots).
   std::vector<double> time, error_3d_reference, error_3d_truth;
+  /// The run from above (the first evaluated robot's estimate), for the maps.
+  RunTrace trace;
   double wall_seconds = 0;
 };
 
@@ -104,6 +107,9 @@ struct RunOutcome {
 struct FlightFiles {
   std::string record;  ///< write the flight here (empty: don't)
   std::string replay;  ///< fly this recorded flight (empty: fly the controllers)
+  /// video_writer nodes of the fleet write numbered PNGs into this folder (empty: as the
+  /// fleet file says), for the report's annotated frames.
+  std::string frames;
 };
 
 /// Runs one dataset of one scenario for one seed. `plugin_dirs` are searched in
@@ -114,13 +120,18 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
 
 /// Runs the whole matrix on `jobs` threads; `progress(done, total)` after each run.
 /// Per scenario and seed, the online datasets run first and record their flight into
-/// `flight_dir` (<scenario>_seed<N>.csv); the offline ones replay it.
+/// `flight_dir` (<scenario>_seed<N>.csv); the offline ones replay it. With `report_dir`,
+/// a fleet's video_writer nodes write PNGs to <report_dir>/frames/<scenario>_<dataset>_seed<N>/.
 std::vector<RunOutcome> run_all(const EvaluationSpec& eval, int jobs, const std::string& flight_dir,
                                 const std::function<void(int, int)>& progress = {},
-                                const std::vector<std::string>& plugin_dirs = {});
+                                const std::vector<std::string>& plugin_dirs = {},
+                                const std::string& report_dir = {});
 
-/// Writes results.md (mean and spread over seeds beside the paper's figures),
-/// results.csv (one row per run) and error-over-time plots (SVG) into `out_dir`.
+/// Writes into `out_dir`: results.md (mean and spread over seeds beside the paper's
+/// figures), results.csv (one row per run), error-over-time plots (plots/*.svg), per run
+/// a top-down map and per scenario and seed the drones' angular separation (maps/*.svg,
+/// map_plot.hpp), and index.html: all of it in one self-contained page with per-seed
+/// drill-down, annotated frames (when the runs wrote any) and the configuration.
 Status write_report(const EvaluationSpec& eval, const std::vector<RunOutcome>& runs, const std::string& out_dir);
 
 }  // namespace mcdt::eval
