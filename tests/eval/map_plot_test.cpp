@@ -30,6 +30,8 @@ double attr(const std::string& element, const std::string& name) {
 TEST(TopDownMap, HasPathsEllipsesReferenceAndLegend) {
   const RunTrace t = fixture::square_walk_trace();
   MapOptions opt;  // one ellipse per 5 s of the 40 s estimate: 0, 5, ..., 40
+  opt.ellipse_every_s = 5.0;
+  opt.heading_every_s = 10.0;
   const std::string svg = top_down_map_svg(t, "moving / Online / seed 1", opt);
   EXPECT_EQ(svg.rfind("<svg ", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
@@ -43,10 +45,10 @@ TEST(TopDownMap, HasPathsEllipsesReferenceAndLegend) {
   for (const char* label : {"person, truth", "fused estimate (mav1)", "3-sigma covariance", "fitted square (paper)",
                             "drone 1 path, heading", "drone 2 path, heading"})
     EXPECT_NE(svg.find(label), std::string::npos) << label;
-  // Thinned to max_points per path: 401 samples -> at most 400 + the last.
+  // Thinned to max_points per path: 401 samples -> at most 300 + the last.
   const auto truth_start = svg.find("<polyline class=\"truth\"");
   const std::string truth = svg.substr(truth_start, svg.find("/>", truth_start) - truth_start);
-  EXPECT_LE(count(truth, ","), 401u);
+  EXPECT_LE(count(truth, ","), 301u);
   EXPECT_LT(svg.size(), 60'000u) << "maps stay small";
 }
 

@@ -68,6 +68,7 @@ void polyline(std::ostream& o, const char* cls, const char* colour, double width
 }
 
 void covariance_ellipses(std::ostream& o, const RunTrace& t, const MapFrame& f, const MapOptions& opt) {
+  o << "<g fill=\"" << kEstimate << "\" fill-opacity=\"0.12\" stroke=\"" << kEstimate << "\" stroke-width=\"0.8\">\n";
   double next = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < t.estimate.size(); ++i) {
     if (t.estimate_time[i] < next) continue;
@@ -79,12 +80,13 @@ void covariance_ellipses(std::ostream& o, const RunTrace& t, const MapFrame& f, 
     // SVG's y points down: a counter-clockwise world angle is a negative SVG rotation.
     o << "<ellipse class=\"covariance\" cx=\"" << cx << "\" cy=\"" << cy << "\" rx=\""
       << std::max(0.5, e->semi_major * f.scale) << "\" ry=\"" << std::max(0.5, e->semi_minor * f.scale)
-      << "\" transform=\"rotate(" << -e->angle_rad * 180.0 / M_PI << ' ' << cx << ' ' << cy << ")\" fill=\""
-      << kEstimate << "\" fill-opacity=\"0.12\" stroke=\"" << kEstimate << "\" stroke-width=\"0.8\"/>\n";
+      << "\" transform=\"rotate(" << -e->angle_rad * 180.0 / M_PI << ' ' << cx << ' ' << cy << ")\"/>\n";
   }
+  o << "</g>\n";
 }
 
 void heading_arrows(std::ostream& o, const RobotPath& r, const char* colour, const MapFrame& f, double every_s) {
+  o << "<g stroke=\"" << colour << "\" stroke-width=\"1.5\" fill=\"none\">\n";
   double next = -std::numeric_limits<double>::infinity();
   const double len = 14;  // px
   for (std::size_t i = 0; i < r.position.size(); ++i) {
@@ -95,8 +97,9 @@ void heading_arrows(std::ostream& o, const RobotPath& r, const char* colour, con
     const double tx = x + len * dx, ty = y + len * dy;
     o << "<path class=\"heading\" d=\"M" << x << ',' << y << " L" << tx << ',' << ty << " M" << tx - 5 * dx + 4 * dy
       << ',' << ty - 5 * dy - 4 * dx << " L" << tx << ',' << ty << " L" << tx - 5 * dx - 4 * dy << ','
-      << ty - 5 * dy + 4 * dx << "\" stroke=\"" << colour << "\" stroke-width=\"1.5\" fill=\"none\"/>\n";
+      << ty - 5 * dy + 4 * dx << "\"/>\n";
   }
+  o << "</g>\n";
 }
 
 void reference(std::ostream& o, const RunTrace& t, const MapFrame& f) {
@@ -172,7 +175,9 @@ std::string top_down_map_svg(const RunTrace& t, const std::string& title, const 
   std::ostringstream o;
   o.setf(std::ios::fixed);
   o.precision(1);
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << opt.width << "\" height=\"" << opt.height
+  // Equal axes leave room on one side: the picture shrinks to the plot.
+  const int height = int(std::ceil(std::min<double>(opt.height, mt + ph + mb)));
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << opt.width << "\" height=\"" << height
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<text x=\"" << ml << "\" y=\"18\" font-size=\"14\">" << svg::escape(title) << "</text>\n";
   axes(o, b, f, pw, ph);

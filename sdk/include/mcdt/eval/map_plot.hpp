@@ -24,11 +24,11 @@
 namespace mcdt::eval {
 
 struct MapOptions {
-  double ellipse_every_s = 5.0;  ///< one covariance ellipse per this much estimate time
-  double heading_every_s = 10.0; ///< one heading arrow per drone per this much time
-  double k_sigma = 3.0;          ///< ellipse size in standard deviations
-  int max_points = 400;          ///< per path
-  int width = 720, height = 560;
+  double ellipse_every_s = 10.0;  ///< one covariance ellipse per this much estimate time
+  double heading_every_s = 20.0;  ///< one heading arrow per drone per this much time
+  double k_sigma = 3.0;           ///< ellipse size in standard deviations
+  int max_points = 300;           ///< per path
+  int width = 720, height = 560;  ///< at most; the height shrinks to a wide map
 };
 
 std::string top_down_map_svg(const RunTrace& trace, const std::string& title, const MapOptions& options = {});
