@@ -9,6 +9,11 @@ pkgs=(
   libcli11-dev libspdlog-dev libfmt-dev
   python3-onnx python3-numpy opencv-doc
 )
+# The test command (scripts/test.sh, CI) also renders the evaluation report in a real
+# browser (tests/eval/report_browser_test.cpp). Chromium is large (~350 MB installed; 63 s
+# to install with --no-install-recommends, measured on the 2-core dev machine), so only
+# the test command asks for it; without it that one test is skipped with a message.
+if [ "${MCDT_TEST_DEPS:-0}" = 1 ]; then pkgs+=(chromium); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

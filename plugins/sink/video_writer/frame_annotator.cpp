@@ -84,8 +84,8 @@ cv::Mat annotate_frame(const cv::Mat& bgr, const FrameAnnotation& a, double scal
   if (scale == 1.0) img = bgr.clone();
   else cv::resize(bgr, img, cv::Size(), scale, scale, cv::INTER_AREA);
   // Line widths and text grow with the output size so a 4K frame stays readable.
-  const double font = std::max(0.4, img.rows / 1600.0);
-  const int thick = std::max(1, int(std::lround(img.rows / 500.0)));
+  const double font = std::max(0.45, img.rows / 900.0);
+  const int thick = std::max(1, int(std::lround(img.rows / 400.0)));
   if (a.detections) draw_detections(img, *a.detections, scale, font, thick);
   if (a.track_ellipse) draw_track(img, *a.track_ellipse, scale, thick);
   draw_label(img, status_line(a), {4, int(std::lround(30 * font)) + 4}, font, cv::Scalar(255, 255, 255));

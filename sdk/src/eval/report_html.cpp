@@ -86,24 +86,33 @@ std::string git_commit(const std::string& file) {
   return head + (dirty ? " + local changes" : "");
 }
 
+/// A path relative to the working directory when it lies below it (the report then
+/// reads the same on every checkout), else as given.
+std::string shown_path(const std::string& path) {
+  std::error_code ec;
+  const fs::path rel = fs::relative(path, fs::current_path(ec), ec);
+  if (ec || rel.empty() || *rel.begin() == "..") return path;
+  return rel.string();
+}
+
 std::string configuration(const EvaluationSpec& eval) {
   std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char when[32];
   std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
   Table files{{"scenario", "fleet file", "reference"}, {}};
   for (const auto& s : eval.scenarios)
-    files.rows.push_back({s.name, s.fleet,
+    files.rows.push_back({s.name, shown_path(s.fleet),
                           s.reference == Reference::kSquare ? "square, side " + fixed(s.square_side, 2) + " m"
                                                             : "mean point"});
   Table sets{{"dataset", "overlay", "evaluated robots", "flight"}, {}};
   for (const auto& d : eval.datasets) {
     std::string robots;
     for (const auto& r : d.evaluate) robots += (robots.empty() ? "" : ", ") + r;
-    sets.rows.push_back({d.name, d.overlay.empty() ? "-" : d.overlay, robots,
+    sets.rows.push_back({d.name, d.overlay.empty() ? "-" : shown_path(d.overlay), robots,
                          d.replay_online_flight ? "replays the online flight" : "flies its controllers"});
   }
   std::string h = "<h2 id=\"configuration\">Configuration</h2>\n<ul>";
-  h += "<li>evaluation file: <code>" + escape(eval.file) + "</code></li>";
+  h += "<li>evaluation file: <code>" + escape(shown_path(eval.file)) + "</code></li>";
   h += "<li>seeds: " + std::to_string(eval.seeds) + " from " + std::to_string(eval.first_seed) + "; " +
        fixed(eval.duration_s, 1) + " s simulated per run</li>";
   h += "<li>MCDT SDK " + std::string(kSdkVersionString) + " (plugin ABI " + std::to_string(kPluginAbiVersion) +
