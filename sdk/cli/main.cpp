@@ -304,24 +304,8 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
     }
     report = std::move(*r);
   }
-  const bool tty = isatty(fileno(stderr)) != 0;
-  bool progress_shown = false;
-  mcdt::cli::ProgressLine line(tty);
-  if (tty) {
-    e.set_progress_callback(
-        [&progress_shown, &line](const mcdt::Progress& p) {
-          const double sim = mcdt::seconds(p.now);
-          const double speed = p.wall_seconds > 0 ? sim / p.wall_seconds : 0.0;
-          if (p.duration) {
-            line.update(std::round(sim * 10) / 10, mcdt::seconds(*p.duration), fmt::format("s simulated (x{:.1f})", speed));
-            return;
-          }
-          fmt::print(stderr, "\r\033[K[mcdt] sim {:.2f} s | wall {:.1f} s | x{:.1f}", sim, p.wall_seconds, speed);
-          std::fflush(stderr);
-          progress_shown = true;
-        },
-        0.5);
-  }
+  mcdt::cli::ProgressLine line(isatty(fileno(stderr)) != 0);
+  mcdt::cli::show_run_progress(e, line);
   g_engine = &e;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -329,11 +313,7 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   g_engine = nullptr;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (progress_shown) fmt::print(stderr, "\r\033[K");
   line.finish();
-  if (report) {
-    if (mcdt::Status st = report->write(); !st.ok()) fmt::print(stderr, "error: {}\n", st.message());
-  }
 
   std::fflush(stdout);
   fmt::print("\n");
@@ -350,6 +330,13 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   if (!summary.status.ok()) {
     fmt::print(stderr, "error: run failed: {}\n", summary.status.message());
     return 2;
+  }
+  if (report) {
+    std::fflush(stdout);
+    if (mcdt::Status st = report->write(); !st.ok()) {
+      fmt::print(stderr, "error: {}\n", st.message());
+      return 2;
+    }
   }
   return 0;
 }

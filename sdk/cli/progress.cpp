@@ -6,6 +6,8 @@
 
 #include <fmt/core.h>
 
+#include <mcdt/engine.hpp>
+
 namespace mcdt::cli {
 
 std::string duration_text(double s) {
@@ -29,9 +31,13 @@ std::string progress_text(double done, double total, const std::string& what, do
 ProgressLine::ProgressLine(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
 
 void ProgressLine::update(double done, double total, const std::string& what) {
-  if (!enabled_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  fmt::print(stderr, "\r\033[K{}", progress_text(done, total, what, elapsed));
+  show(progress_text(done, total, what, elapsed));
+}
+
+void ProgressLine::show(const std::string& text) {
+  if (!enabled_) return;
+  fmt::print(stderr, "\r\033[K{}", text);
   std::fflush(stderr);
   drawn_ = true;
 }
@@ -39,6 +45,20 @@ void ProgressLine::update(double done, double total, const std::string& what) {
 void ProgressLine::finish() {
   if (drawn_) fmt::print(stderr, "\r\033[K");
   drawn_ = false;
+}
+
+void show_run_progress(Engine& engine, ProgressLine& line) {
+  if (!line.enabled()) return;
+  engine.set_progress_callback(
+      [&line](const Progress& p) {
+        const double sim = seconds(p.now);
+        const double speed = p.wall_seconds > 0 ? sim / p.wall_seconds : 0.0;
+        if (p.duration)
+          line.update(std::round(sim * 10) / 10, seconds(*p.duration), fmt::format("s simulated (x{:.1f})", speed));
+        else
+          line.show(fmt::format("[mcdt] sim {:.2f} s | wall {:.1f} s | x{:.1f}", sim, p.wall_seconds, speed));
+      },
+      0.5);
 }
 
 }  // namespace mcdt::cli

@@ -5,6 +5,10 @@
 #include <chrono>
 #include <string>
 
+namespace mcdt {
+class Engine;
+}
+
 namespace mcdt::cli {
 
 /// "12 s", "3 min 05 s", "1 h 02 min".
@@ -20,6 +24,8 @@ class ProgressLine {
   explicit ProgressLine(bool enabled);
   /// Redraws the line (done of total, e.g. simulated seconds or runs).
   void update(double done, double total, const std::string& what);
+  /// Draws `text` as the line (no bar, no estimate).
+  void show(const std::string& text);
   /// Clears the line, if one was drawn.
   void finish();
   bool enabled() const { return enabled_; }
@@ -28,5 +34,10 @@ class ProgressLine {
   bool enabled_, drawn_ = false;
   std::chrono::steady_clock::time_point start_;
 };
+
+/// `mcdt run`: simulated seconds of the run's duration, with the speed-up; without a
+/// duration (realtime until stopped), simulated and wall time only. Nothing when the
+/// line is disabled.
+void show_run_progress(Engine& engine, ProgressLine& line);
 
 }  // namespace mcdt::cli

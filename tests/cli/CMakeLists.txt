@@ -6,4 +6,4 @@ add_dependencies(mcdt_cli_tests mcdt mcdt_demo mcdt_test_plugins)
 # The CLI's own helpers, compiled in (the tool is not a library).
 mcdt_add_gtest(mcdt_cli_progress_test SOURCES progress_test.cpp ${PROJECT_SOURCE_DIR}/sdk/cli/progress.cpp)
 target_include_directories(mcdt_cli_progress_test PRIVATE ${PROJECT_SOURCE_DIR}/sdk/cli)
-target_link_libraries(mcdt_cli_progress_test PRIVATE fmt::fmt)
+target_link_libraries(mcdt_cli_progress_test PRIVATE fmt::fmt)  # and mcdt::sdk, from mcdt_add_gtest

@@ -1,6 +1,7 @@
-// End to end: a short `mcdt eval` writes index.html; headless Chromium (Debian's
-// `chromium`) renders it, every image must load and the tables be there. Skipped, with a
-// message, when Chromium is not installed.
+// End to end with the built `mcdt` and plugins: a short `mcdt eval` writes index.html;
+// headless Chromium (Debian's `chromium`) renders it, every image must load and the
+// tables be there (skipped, with a message, when Chromium is not installed). And
+// `mcdt run --report` writes its maps.
 #include <unistd.h>
 
 #include <cstdio>
@@ -117,4 +118,37 @@ TEST_F(ReportInBrowser, EveryImageLoadsAndTheTablesAreThereInChromium) {
   cv::Scalar mean, sd;
   cv::meanStdDev(png, mean, sd);
   EXPECT_GT(sd[0], 10.0) << "the screenshot is blank";
+}
+
+// `mcdt run FLEET --report DIR`: one map per robot's estimate and the separation plot.
+TEST(RunReport, WritesMapsOfOneFleetRun) {
+  const std::string dir = (fs::temp_directory_path() / ("mcdt_run_report_" + std::to_string(::getpid()))).string();
+  fs::remove_all(dir);
+  const std::string cmd = std::string(MCDT_CLI_PATH) + " run " + MCDT_SOURCE_DIR +
+                          "/pipelines/two_drones_moving.yaml --duration 10 --report " + dir + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  for (const char* robot : {"mav1", "mav2"}) {
+    const std::string svg = slurp(dir + "/map_" + robot + ".svg");
+    EXPECT_EQ(count(svg, "<polyline class=\"truth\""), 1u) << robot;
+    EXPECT_EQ(count(svg, "<polyline class=\"estimate\""), 1u) << robot;
+    EXPECT_EQ(count(svg, "<polyline class=\"robot\""), 2u) << robot;
+    EXPECT_GE(count(svg, "<ellipse class=\"covariance\""), 1u) << robot;
+    EXPECT_EQ(count(svg, "class=\"reference\""), 0u) << "a plain run has no paper reference";
+    EXPECT_NE(svg.find(std::string("fused estimate (") + robot + ")"), std::string::npos);
+  }
+  EXPECT_NE(slurp(dir + "/separation.svg").find("drones 1-2"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(RunReport, RefusesAFileWithoutRobots) {
+  const std::string cmd = std::string(MCDT_CLI_PATH) + " run " + MCDT_SOURCE_DIR +
+                          "/pipelines/demo.yaml --duration 1 --report /tmp/never_written_mcdt_report 2>&1";
+  std::string out;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    EXPECT_EQ(WEXITSTATUS(pclose(p)), 1) << out;
+  }
+  EXPECT_NE(out.find("--report: the file has no robots"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists("/tmp/never_written_mcdt_report"));
 }
