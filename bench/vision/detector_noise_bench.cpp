@@ -10,6 +10,8 @@
 // models it, or to the person?), and the box_to_world parameters.
 //
 //   build/bin/mcdt_detector_noise [--frames 400] [--input-height 256] [--rel-min 0.3] [--rel-max 0.9]
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +20,7 @@
 
 #include <mcdt/eval/detector_noise.hpp>
 
+#include "progress.hpp"
 #include "rendered_shots.hpp"
 
 using namespace mcdt;
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> U(0, 1);
   std::vector<eval::NoiseSample> samples;
+  mcdt::cli::ProgressLine progress(isatty(fileno(stderr)) != 0);  // on a terminal only
   for (int i = 0; i < frames; ++i) {
     const double d = dists[i % 4];
     auto shot = benchvision::render_shot(renderers, K, d, i / 4, (frames + 3) / 4, i % 4);
@@ -70,8 +74,9 @@ int main(int argc, char** argv) {
     }
     s.detections = res->detections.boxes;
     samples.push_back(std::move(s));
-    if ((i + 1) % 100 == 0) std::fprintf(stderr, "%d / %d frames\n", i + 1, frames);
+    progress.update(i + 1, frames, "frames");
   }
+  progress.finish();
   auto model = eval::characterize_detector(samples);
   if (!model) {
     std::fprintf(stderr, "%s\n", model.status().to_string().c_str());

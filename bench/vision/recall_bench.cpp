@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -44,6 +46,7 @@
 #include <mcdt/vision/roi_crop.hpp>
 #include <mcdt/vision/tiling.hpp>
 
+#include "progress.hpp"
 #include "rendered_shots.hpp"
 
 namespace {
@@ -105,12 +108,14 @@ int main(int argc, char** argv) {
   // Native tiles of the detector's input size (341x256 with the default input height).
   const vision::TilingOptions tiling{int(std::lround(input_height * 4.0 / 3.0)), input_height, 0.2};
 
+  mcdt::cli::ProgressLine progress(isatty(fileno(stderr)) != 0);  // on a terminal only
   for (int si = 0; si < 2; ++si) {
     const auto K = reference_camera(sizes[si].width, sizes[si].height);
     auto tiles = vision::tile_image(K.width, K.height, tiling);
     for (int di = 0; di < 6; ++di) {
       const double d = dists[di];
       for (int i = 0; i < shots; ++i) {
+        progress.update(double((si * 6 + di) * shots + i), double(2 * 6 * shots), "shots");
         auto shot = benchvision::render_shot(renderers, K, d, i, shots, di);
         if (!shot) {
           std::fprintf(stderr, "render failed at %g m shot %d\n", d, i);
@@ -162,9 +167,9 @@ int main(int argc, char** argv) {
           if (hit) ++t.hits;
         }
       }
-      std::fprintf(stderr, "%dx%d %g m done\n", K.width, K.height, d);
     }
   }
+  progress.finish();
   // Full tiling cost (every tile + the whole pass) on 2 frames per size.
   double tiled_full_ms[2] = {0, 0};
   int tiled_full_calls[2] = {0, 0};

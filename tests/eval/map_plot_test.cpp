@@ -7,17 +7,14 @@
 
 #include <mcdt/eval/map_plot.hpp>
 
+#include "text_helpers.hpp"
 #include "trace_fixture.hpp"
 
 using namespace mcdt::eval;
 
-namespace {
+using mcdt::eval::fixture::count;
 
-std::size_t count(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
+namespace {
 
 double attr(const std::string& element, const std::string& name) {
   std::smatch m;

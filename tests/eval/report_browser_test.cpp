@@ -15,22 +15,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "text_helpers.hpp"
+
 namespace fs = std::filesystem;
 
+using mcdt::eval::fixture::count;
+using mcdt::eval::fixture::slurp;
+
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::size_t count(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
 
 std::string find_chromium() {
   for (const char* name : {"chromium", "chromium-browser"}) {

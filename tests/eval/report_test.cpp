@@ -10,25 +10,16 @@
 
 #include <mcdt/eval/experiment.hpp>
 
+#include "text_helpers.hpp"
 #include "trace_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace mcdt::eval;
 
+using mcdt::eval::fixture::count;
+using mcdt::eval::fixture::slurp;
+
 namespace {
-
-std::size_t count(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 EvaluationSpec two_seed_spec() {
   EvaluationSpec e;

@@ -15,9 +15,6 @@
 #include "mcdt/eval/metrics.hpp"
 #include "mcdt/eval/run_recorder.hpp"
 #include "report_sections.hpp"
-#include "mcdt/messages/detections.hpp"
-#include "mcdt/messages/sim.hpp"
-#include "mcdt/messages/track.hpp"
 
 namespace fs = std::filesystem;
 
@@ -200,8 +197,7 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
     out.trace.reference_side = fit.square.side;
   } else {
     ref = mean_point_errors(estimates);
-    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-    for (const auto& p : estimates) m += p / double(estimates.size());
+    const Eigen::Vector3d m = mean_point(estimates);
     out.trace.reference_center = m.head<2>();
     out.trace.reference_z = m.z();
   }

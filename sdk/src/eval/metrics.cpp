@@ -36,12 +36,15 @@ ReferenceErrors errors_to(const std::vector<Eigen::Vector3d>& est, const std::ve
 }
 }  // namespace
 
-ReferenceErrors mean_point_errors(const std::vector<Eigen::Vector3d>& estimates) {
-  if (estimates.empty()) return {};
+Eigen::Vector3d mean_point(const std::vector<Eigen::Vector3d>& estimates) {
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
   for (const auto& e : estimates) m += e;
-  m /= static_cast<double>(estimates.size());
-  return errors_to(estimates, std::vector<Eigen::Vector3d>(estimates.size(), m));
+  return estimates.empty() ? m : Eigen::Vector3d(m / static_cast<double>(estimates.size()));
+}
+
+ReferenceErrors mean_point_errors(const std::vector<Eigen::Vector3d>& estimates) {
+  if (estimates.empty()) return {};
+  return errors_to(estimates, std::vector<Eigen::Vector3d>(estimates.size(), mean_point(estimates)));
 }
 
 Eigen::Vector3d Square::closest_point(const Eigen::Vector3d& p) const {

@@ -30,6 +30,9 @@ struct ReferenceErrors {
 double mean(const std::vector<double>& v);
 double mean_square(const std::vector<double>& v);
 
+/// The mean of the estimates (zero when there are none).
+Eigen::Vector3d mean_point(const std::vector<Eigen::Vector3d>& estimates);
+
 /// Stationary: reference = mean of all estimates.
 ReferenceErrors mean_point_errors(const std::vector<Eigen::Vector3d>& estimates);
 
