@@ -56,7 +56,7 @@ std::string image(const fs::path& file, const std::string& alt) {
 }
 
 std::string html_table(const Table& t) {
-  std::string h = "<table><thead><tr>";
+  std::string h = "<div class=\"scroll\"><table><thead><tr>";
   for (const auto& c : t.header) h += "<th>" + escape(c) + "</th>";
   h += "</tr></thead><tbody>";
   for (const auto& row : t.rows) {
@@ -64,7 +64,7 @@ std::string html_table(const Table& t) {
     for (const auto& c : row) h += "<td>" + escape(c) + "</td>";
     h += "</tr>";
   }
-  return h + "</tbody></table>\n";
+  return h + "</tbody></table></div>\n";
 }
 
 /// The commit of the checkout holding the evaluation file ("+ local changes" when dirty).
@@ -182,9 +182,10 @@ window.addEventListener('load', function () {
 )";
 
 constexpr const char* kStyle = R"(<style>
-body{font-family:sans-serif;max-width:1200px;margin:1em auto;padding:0 1em;color:#222}
+body{font-family:sans-serif;max-width:1400px;margin:1em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:.5em 0 1em;font-size:13px}
-th,td{border:1px solid #bbb;padding:3px 6px;text-align:right}th{background:#eee}
+th,td{border:1px solid #bbb;padding:3px 6px;text-align:right;white-space:nowrap}th{background:#eee}
+.scroll{overflow-x:auto}
 td:first-child,th:first-child{text-align:left}img{max-width:100%;display:block;margin:.5em 0}
 details{margin:.3em 0;padding:.2em .5em;border:1px solid #ddd}summary{cursor:pointer;font-weight:bold}
 .frames{display:flex;flex-wrap:wrap;gap:8px}.frames figure{margin:0;max-width:32%}
