@@ -35,6 +35,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -49,6 +51,7 @@
 
 #include "cpu_time.hpp"
 #include "nanodet_detector.hpp"
+#include "progress.hpp"
 #include "rendered_shots.hpp"
 
 namespace {
@@ -120,12 +123,14 @@ int main(int argc, char** argv) {
       ? vision::TilingOptions{416, 416, 0.2}
       : vision::TilingOptions{int(std::lround(input_height * 4.0 / 3.0)), input_height, 0.2};
 
+  mcdt::cli::ProgressLine progress(isatty(fileno(stderr)) != 0);  // on a terminal only
   for (int si = 0; si < 2; ++si) {
     const auto K = reference_camera(sizes[si].width, sizes[si].height);
     auto tiles = vision::tile_image(K.width, K.height, tiling);
     for (int di = 0; di < 6; ++di) {
       const double d = dists[di];
       for (int i = 0; i < shots; ++i) {
+        progress.update(double((si * 6 + di) * shots + i), double(2 * 6 * shots), "shots");
         auto shot = benchvision::render_shot(renderers, K, d, i, shots, di);
         if (!shot) {
           std::fprintf(stderr, "render failed at %g m shot %d\n", d, i);
@@ -177,9 +182,9 @@ int main(int argc, char** argv) {
           if (hit) ++t.hits;
         }
       }
-      std::fprintf(stderr, "%dx%d %g m done\n", K.width, K.height, d);
     }
   }
+  progress.finish();
   // Full tiling cost (every tile + the whole pass) on 2 frames per size.
   double tiled_full_ms[2] = {0, 0};
   int tiled_full_calls[2] = {0, 0};
