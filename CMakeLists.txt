@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(mcdt VERSION 0.1.0 LANGUAGES CXX)
+project(mcdt VERSION 0.1.0 LANGUAGES C CXX)  # C: the dds plugin's idlc-generated types
 
 # MCDT SDK: multi-robot cooperative detection and tracking.
 # One build: the SDK library and CLI, the plugins, examples, tests and benchmarks.

@@ -7,6 +7,7 @@ pkgs=(
   libboost-dev libboost-filesystem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev
+  cyclonedds-dev cyclonedds-tools libddsc0debian openssl
   python3-onnx python3-numpy opencv-doc
 )
 missing=()

@@ -5,6 +5,8 @@
 //   mcdt validate FILE [--overlay FILE]... [--plugin-path DIR]...
 //   mcdt plugins [--plugin-path DIR]...
 //   mcdt inspect TYPE [--plugin-path DIR]...
+//   mcdt run FLEET --robot NAME [--domain D] [--team T] [--epoch UNIX_S] ...   (robot_command.hpp)
+//   mcdt launch FLEET [--duration S] [--log-dir DIR] [-- RUN OPTIONS]        (launch_command.hpp)
 //   mcdt eval FILE [--seeds N] [--jobs J] [--out DIR] [--duration S] [--scenario NAME]... [--dataset NAME]...
 //
 // Exit codes: 0 success; 1 usage, configuration or lookup error (nothing ran);
@@ -34,6 +36,8 @@
 #include <mcdt/version.hpp>
 
 #include "eval_command.hpp"
+#include "launch_command.hpp"
+#include "robot_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -263,7 +267,7 @@ void print_summary(const mcdt::RunSummary& s) {
 }
 
 int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_t> seed, std::optional<double> duration,
-            const std::string& mode) {
+            const std::string& mode, mcdt::cli::RobotArgs& robot) {
   auto reg = std::make_shared<mcdt::PluginRegistry>();
   if (!load_plugins(*reg, c)) return 1;
   mcdt::Diagnostics diags;
@@ -274,6 +278,11 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
     return 1;
   }
   if (!apply_overlays(*spec, *reg, c)) return 1;
+  if (robot.active())
+    if (mcdt::Status st = mcdt::cli::make_robot_process(*spec, *reg, robot); !st.ok()) {
+      fmt::print(stderr, "error: --robot {}: {}\n", robot.robot, st.message());
+      return 1;
+    }
   mcdt::EngineOptions opts;
   opts.load_default_plugins = false;  // already in `reg`
   opts.seed = seed;
@@ -311,6 +320,7 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   g_engine = &e;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  mcdt::cli::wait_for_fleet_start(robot);
   mcdt::RunSummary summary = e.run();
   g_engine = nullptr;
   std::signal(SIGINT, SIG_DFL);
@@ -361,6 +371,8 @@ int main(int argc, char** argv) {
       ->type_name("FILE")
       ->allow_extra_args(false);
   add_common(run, common);
+  mcdt::cli::RobotArgs robot_args;
+  mcdt::cli::add_robot_options(run, robot_args);
 
   auto* validate = app.add_subcommand("validate", "Only load and validate a file; print every diagnostic");
   validate->add_option("FILE", file, "Pipeline or fleet YAML file")->required();
@@ -391,6 +403,9 @@ int main(int argc, char** argv) {
   eval->add_option("--plugin-path,-P", eval_args.plugin_paths, "Also load plugins from DIR; repeatable")
       ->allow_extra_args(false);
 
+  mcdt::cli::LaunchArgs launch_args;
+  auto* launch = mcdt::cli::add_launch_command(app, launch_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -399,10 +414,11 @@ int main(int argc, char** argv) {
   mcdt::set_log_level(verbose ? mcdt::LogLevel::kDebug : quiet ? mcdt::LogLevel::kError : mcdt::LogLevel::kWarning);
   spdlog::set_pattern("[%l] %v");
 
-  if (*run) return cmd_run(file, common, seed, duration, mode);
+  if (*run) return cmd_run(file, common, seed, duration, mode, robot_args);
   if (*validate) return cmd_validate(file, common);
   if (*plugins) return cmd_plugins(common);
   if (*inspect) return cmd_inspect(type, common);
   if (*eval) return mcdt::cli::run_eval(eval_args);
+  if (*launch) return mcdt::cli::run_launch(launch_args);
   return 1;
 }

@@ -1,5 +1,7 @@
 #include "sim_world_node.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -40,6 +42,13 @@ NodeDescriptor SimWorldNode::describe() {
       .param(param_double("person_width", 0.45, 0.1, 1.5, "shoulder width used for the box width, m"))
       .param({"robot_ids", ParamType::kDoubleList, std::vector<double>{1, 2}, 1.0, 1e6, {}, {},
               "ids of the simulated robots (match the fleet's robot ids)"})
+      .param({"publish_robot_ids", ParamType::kDoubleList, std::vector<double>{}, 1.0, 1e6, {}, {},
+              "publish views, poses and cameras of these robots only (empty: all); the others are still "
+              "simulated, so every robot's biases and noise draws are those of the whole fleet's run "
+              "(one robot per process, docs/distributed.md)"})
+      .param(param_double("epoch_unix_s", 0.0, 0.0, 1e11,
+                          "realtime: the scenario's t = 0 as a UNIX time, s (0: the first tick). Processes "
+                          "sharing it see the person at the same place at the same time"))
       .param(param_double("formation_distance", 8.0, 1.0, 200.0, "initial horizontal distance to the person, m"))
       .param(param_double("formation_altitude", 8.0, 1.0, 200.0, "initial altitude, m"))
       .param(param_double("start_bearing_deg", 180.0, -360.0, 360.0, "bearing of the first robot from the person, deg (0 = east)"))
@@ -118,6 +127,15 @@ Status SimWorldNode::open(const Params& p, const NodeContext& context) {
     start.rpy = Eigen::Vector3d(0, 0, std::remainder(b + M_PI, 2 * M_PI));  // facing the person
     robots_.emplace_back(static_cast<std::uint32_t>(ids[i]), start, flight, error, bias_rng_);
   }
+  publish_ids_.clear();
+  for (double id : p.get<std::vector<double>>("publish_robot_ids")) {
+    const bool simulated = std::any_of(robots_.begin(), robots_.end(), [&](const SimulatedRobot& r) { return r.id() == id; });
+    if (!simulated) return InvalidArgument("publish_robot_ids has " + std::to_string(id) + ", which is not in robot_ids");
+    publish_ids_.push_back(static_cast<std::uint32_t>(id));
+  }
+  epoch_unix_s_ = p.get<double>("epoch_unix_s");
+  if (epoch_unix_s_ > 0 && context.deterministic)
+    return InvalidArgument("epoch_unix_s is for realtime runs; deterministic time starts at 0");
   record_path_ = p.get<std::string>("record_flight");
   replay_.reset();
   if (const std::string& replay = p.get<std::string>("replay_flight"); !replay.empty()) {
@@ -136,6 +154,16 @@ void SimWorldNode::close() {
   if (Status st = record_.write(record_path_); !st.ok()) mcdt::log(mcdt::LogLevel::kError, "sim_world: " + st.message());
 }
 
+bool SimWorldNode::publishes(std::uint32_t id) const {
+  return publish_ids_.empty() || std::find(publish_ids_.begin(), publish_ids_.end(), id) != publish_ids_.end();
+}
+
+double SimWorldNode::seconds_since_epoch() const {
+  if (epoch_unix_s_ <= 0) return 0.0;
+  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::max(0.0, now - epoch_unix_s_);
+}
+
 Status SimWorldNode::process(ProcessContext& ctx) {
   if (!ctx.is_tick()) {
     const ControlCommand* cmd = ctx.get<ControlCommand>("commands");
@@ -147,7 +175,7 @@ Status SimWorldNode::process(ProcessContext& ctx) {
   const double dt = started_ ? seconds(ctx.now() - last_tick_) : 0.0;
   if (dt < 0) return InvalidArgument("clock went backwards");
   last_tick_ = ctx.now();
-  person_->step(dt);
+  person_->step(started_ ? dt : seconds_since_epoch());
   for (auto& r : robots_) {
     r.step(dt, bias_rng_);
     if (replay_) r.set_pose(replay_->at(r.id(), ctx.now()));
@@ -155,7 +183,7 @@ Status SimWorldNode::process(ProcessContext& ctx) {
   }
   if (!started_) {
     for (const auto& r : robots_)
-      ctx.emit("camera", CameraInfo{"cam" + std::to_string(r.id()), intrinsics_, mount_},
+      if (publishes(r.id())) ctx.emit("camera", CameraInfo{"cam" + std::to_string(r.id()), intrinsics_, mount_},
                Stamp{ctx.now(), 0, r.id()});
     started_ = true;
   }
@@ -171,6 +199,11 @@ void SimWorldNode::publish(ProcessContext& ctx) {
   truth.person_height = person_height_;
   const std::uint64_t seq = ctx.stamp().sequence;
   for (const auto& r : robots_) {
+    if (!publishes(r.id())) {
+      (void)r.reported_pose(noise_rng_);  // drawn anyway: the published robots' noise stays the fleet run's
+      truth.robots.push_back({r.id(), r.true_pose(), r.bias()});
+      continue;
+    }
     const Stamp stamp{ctx.now(), seq, r.id()};
     ctx.emit("pose", r.reported_pose(noise_rng_), stamp);
 

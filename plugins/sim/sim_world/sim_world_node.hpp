@@ -44,6 +44,9 @@ class SimWorldNode : public Node {
 
  private:
   void publish(ProcessContext& ctx);
+  bool publishes(std::uint32_t robot_id) const;
+  /// How far the scenario is past epoch_unix_s now (0 without an epoch): the first step.
+  double seconds_since_epoch() const;
 
   std::unique_ptr<PersonMotion> person_;
   double person_height_ = 1.69;
@@ -55,6 +58,8 @@ class SimWorldNode : public Node {
   std::optional<FlightLog> replay_;
   std::string record_path_;
   FlightLog record_;
+  std::vector<std::uint32_t> publish_ids_;
+  double epoch_unix_s_ = 0;
   TimeNs last_tick_ = 0;
   bool started_ = false;
 };
