@@ -15,3 +15,11 @@ set_target_properties(mcdt_dds_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VIS
                                                 POSITION_INDEPENDENT_CODE ON)
 set_target_properties(mcdt_dds_wire PROPERTIES POSITION_INDEPENDENT_CODE ON)
 mcdt_add_plugin(mcdt_dds SOURCES plugin.cpp LIBRARIES mcdt_dds_nodes)
+# DDS Security plugins (Debian: libddsc0debian) are loaded by path at participant creation.
+if(TARGET CycloneDDS::dds_security_auth)
+  get_target_property(_auth CycloneDDS::dds_security_auth LOCATION)
+  get_filename_component(_secdir "${_auth}" DIRECTORY)
+else()
+  set(_secdir "${CMAKE_INSTALL_PREFIX}/lib")
+endif()
+target_compile_definitions(mcdt_dds_nodes PRIVATE MCDT_DDS_SECURITY_LIB_DIR="${_secdir}")

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <iterator>
 #include <limits>
 
 #include <fmt/core.h>
@@ -55,12 +54,6 @@ Status write_text_file(const std::string& path, const std::string& text) {
   f.close();
   if (!f) return InvalidArgument("cannot write " + path);
   return OkStatus();
-}
-
-Result<std::string> read_text_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) return NotFound("cannot read " + path);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 }  // namespace mcdt::transport::dds

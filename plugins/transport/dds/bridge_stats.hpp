@@ -36,6 +36,5 @@ struct BridgeStats {
 double quantile(std::vector<double> v, double q);
 
 Status write_text_file(const std::string& path, const std::string& text);
-Result<std::string> read_text_file(const std::string& path);
 
 }  // namespace mcdt::transport::dds

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include <fmt/core.h>
+
 #include <mcdt/log.hpp>
 
 #include "wire_clock.hpp"
@@ -43,6 +45,9 @@ struct Wire<PoseWithCovariance> {
 };
 
 constexpr std::uint64_t kRejectionsLogged = 5;  // the first few with their reason, then the summary
+/// A median publish-to-take latency outside [-kClockSuspectMs, +kClockSuspectMs] on a
+/// network whose real latency is milliseconds means the two clocks disagree.
+constexpr double kClockSuspectMs = 50.0;
 
 }  // namespace
 
@@ -74,7 +79,8 @@ NodeDescriptor DdsBridgeNode<Message>::describe_as(const char* type_name, const 
                           "fault injection: error added to this robot's clock on outgoing stamps, ms"))
       .param(param_string("stats_file", "", {}, "write the counters as JSON here at the end (empty: no)"))
       .param(param_string("security", "", {},
-                          "Cyclone XML <Security> block file for DDS Security (empty: none; docs/distributed.md)"));
+                          "DDS Security: directory from scripts/make_dds_security.sh; this robot authenticates "
+                          "as robot<id> (empty: no security)"));
 }
 
 template <class Message>
@@ -89,11 +95,8 @@ Status DdsBridgeNode<Message>::open(const Params& p, const NodeContext& context)
   o.history_depth = static_cast<int>(p.get<std::int64_t>("history_depth"));
   o.network = p.get<std::string>("network") == "system" ? Network::kSystem : Network::kLoopback;
   o.max_participants = static_cast<int>(p.get<std::int64_t>("max_participants"));
-  if (const auto& sec = p.get<std::string>("security"); !sec.empty()) {
-    auto xml = read_text_file(sec);
-    if (!xml) return xml.status().with_context("security");
-    o.extra_domain_xml = *xml;
-  }
+  o.security_dir = p.get<std::string>("security");
+  o.security_robot_id = context.robot_id;
   limits_ = WireLimits{};
   limits_.own_robot_id = context.robot_id;
   for (double id : p.get<std::vector<double>>("robot_ids"))
@@ -179,6 +182,12 @@ void DdsBridgeNode<Message>::close() {
   endpoint_.reset();
   const LogLevel level = stats_.rejected_total() || stats_.publish_errors ? LogLevel::kWarning : LogLevel::kInfo;
   mcdt::log(level, node_name_ + ": " + stats_.summary());
+  const double p50 = quantile(stats_.latency_ms, 0.5);
+  if (std::abs(p50) > kClockSuspectMs)
+    mcdt::log(LogLevel::kWarning,
+              fmt::format("{}: median publish-to-receive latency {:.1f} ms: the senders' clocks and ours probably "
+                          "disagree by about that much (stamps are system time; docs/distributed.md, Time)",
+                          node_name_, p50));
   if (!stats_file_.empty())
     if (Status st = write_text_file(stats_file_, stats_.json()); !st.ok())
       mcdt::log(LogLevel::kError, node_name_ + ": " + st.message());

@@ -1,6 +1,9 @@
 #include "dds_endpoint.hpp"
 
+#include <filesystem>
 #include <map>
+
+#include <dds/security/dds_security_api_defs.h>
 #include <mutex>
 
 namespace mcdt::transport::dds {
@@ -24,7 +27,7 @@ class DomainRegistry {
     auto& d = domains_[id];
     if (d.refs++ > 0) return OkStatus();
     if (o.network == Network::kSystem) return OkStatus();  // Cyclone reads $CYCLONEDDS_URI itself
-    const std::string xml = loopback_config(o.max_participants, o.extra_domain_xml);
+    const std::string xml = loopback_config(o.max_participants);
     const dds_entity_t h = dds_create_domain(id, xml.c_str());
     if (h < 0) {
       --d.refs;
@@ -52,7 +55,7 @@ class DomainRegistry {
 
 }  // namespace
 
-std::string loopback_config(int max_participants, const std::string& extra_domain_xml) {
+std::string loopback_config(int max_participants) {
   // Unicast discovery to the participant indices 0..max on 127.0.0.1 (SPDP over
   // multicast is off, and `lo` has no multicast anyway): nothing leaves the host.
   return "<CycloneDDS><Domain id=\"any\">"
@@ -62,8 +65,40 @@ std::string loopback_config(int max_participants, const std::string& extra_domai
          "<MaxAutoParticipantIndex>" +
          std::to_string(max_participants) +
          "</MaxAutoParticipantIndex>"
-         "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>" +
-         extra_domain_xml + "</Domain></CycloneDDS>";
+         "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+         "</Domain></CycloneDDS>";
+}
+
+Result<std::vector<std::pair<std::string, std::string>>> security_properties(const std::string& dir,
+                                                                               std::uint32_t robot_id) {
+  const std::string id = std::to_string(robot_id);
+  const std::string files[] = {"ca_cert.pem", "robot" + id + "_cert.pem", "robot" + id + "_key.pem",
+                               "governance.p7s", "permissions.p7s"};
+  for (const auto& f : files) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(dir + "/" + f, ec))
+      return NotFound("DDS Security: " + dir + "/" + f + " is missing (make it with scripts/make_dds_security.sh " +
+                      dir + " " + id + " ...)");
+  }
+  const std::string lib = MCDT_DDS_SECURITY_LIB_DIR;
+  auto file = [&](const std::string& f) { return "file:" + std::filesystem::absolute(dir + "/" + f).string(); };
+  return std::vector<std::pair<std::string, std::string>>{
+      {DDS_SEC_PROP_AUTH_LIBRARY_PATH, lib + "/libdds_security_auth.so"},
+      {DDS_SEC_PROP_AUTH_LIBRARY_INIT, "init_authentication"},
+      {DDS_SEC_PROP_AUTH_LIBRARY_FINALIZE, "finalize_authentication"},
+      {DDS_SEC_PROP_CRYPTO_LIBRARY_PATH, lib + "/libdds_security_crypto.so"},
+      {DDS_SEC_PROP_CRYPTO_LIBRARY_INIT, "init_crypto"},
+      {DDS_SEC_PROP_CRYPTO_LIBRARY_FINALIZE, "finalize_crypto"},
+      {DDS_SEC_PROP_ACCESS_LIBRARY_PATH, lib + "/libdds_security_ac.so"},
+      {DDS_SEC_PROP_ACCESS_LIBRARY_INIT, "init_access_control"},
+      {DDS_SEC_PROP_ACCESS_LIBRARY_FINALIZE, "finalize_access_control"},
+      {DDS_SEC_PROP_AUTH_IDENTITY_CA, file(files[0])},
+      {DDS_SEC_PROP_AUTH_IDENTITY_CERT, file(files[1])},
+      {DDS_SEC_PROP_AUTH_PRIV_KEY, file(files[2])},
+      {DDS_SEC_PROP_ACCESS_PERMISSIONS_CA, file(files[0])},
+      {DDS_SEC_PROP_ACCESS_GOVERNANCE, file(files[3])},
+      {DDS_SEC_PROP_ACCESS_PERMISSIONS, file(files[4])},
+  };
 }
 
 Result<std::unique_ptr<Endpoint>> Endpoint::open(const dds_topic_descriptor_t* type, const EndpointOptions& o) {
@@ -72,7 +107,17 @@ Result<std::unique_ptr<Endpoint>> Endpoint::open(const dds_topic_descriptor_t* t
   MCDT_RETURN_IF_ERROR(DomainRegistry::instance().acquire(o.domain_id, o));
   std::unique_ptr<Endpoint> ep(new Endpoint());
   ep->domain_id_ = o.domain_id;
-  ep->participant_ = dds_create_participant(o.domain_id, nullptr, nullptr);
+  dds_qos_t* pqos = dds_create_qos();
+  if (!o.security_dir.empty()) {
+    auto props = security_properties(o.security_dir, o.security_robot_id);
+    if (!props) {
+      dds_delete_qos(pqos);
+      return props.status();
+    }
+    for (const auto& [name, value] : *props) dds_qset_prop(pqos, name.c_str(), value.c_str());
+  }
+  ep->participant_ = dds_create_participant(o.domain_id, pqos, nullptr);
+  dds_delete_qos(pqos);
   if (ep->participant_ < 0) {
     const dds_return_t rc = ep->participant_;
     ep->participant_ = 0;  // the destructor still releases the domain

@@ -14,6 +14,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <dds/dds.h>
 
@@ -35,12 +37,20 @@ struct EndpointOptions {
   std::string topic;
   bool reliable = false;      ///< false: best effort
   int history_depth = 8;      ///< KEEP_LAST per sending robot (the topic's key)
-  /// Extra Cyclone XML inside <Domain> (DDS Security settings), empty for none.
-  std::string extra_domain_xml;
+  /// DDS Security: a directory made by scripts/make_dds_security.sh (empty: no security).
+  /// The participant authenticates as robot `security_robot_id`.
+  std::string security_dir;
+  std::uint32_t security_robot_id = 0;
 };
 
-/// The <CycloneDDS> configuration of a loopback-only domain (plus `extra_domain_xml`).
-std::string loopback_config(int max_participants, const std::string& extra_domain_xml);
+/// The <CycloneDDS> configuration of a loopback-only domain.
+std::string loopback_config(int max_participants);
+
+/// The DDS Security properties (name, value) of a participant authenticating as
+/// `robot_id` with the files in `dir`: plugin libraries, identity CA, certificate and
+/// key, permissions CA, signed governance and permissions. Checks that the files exist.
+Result<std::vector<std::pair<std::string, std::string>>> security_properties(const std::string& dir,
+                                                                               std::uint32_t robot_id);
 
 class Endpoint {
  public:

@@ -1,0 +1,166 @@
+// Robots as separate `mcdt run --robot` processes on loopback DDS, against the same
+// fleet in one realtime process. Every process is bounded in time (killed past it);
+// each test has its own DDS domain and team names.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "fleet_process.hpp"
+
+namespace mcdt::testing {
+namespace {
+
+const std::string kTwo = std::string(MCDT_SOURCE_DIR) + "/pipelines/two_drones_moving.yaml";
+const std::string kThree = std::string(MCDT_SOURCE_DIR) + "/pipelines/three_drones_moving.yaml";
+constexpr double kDurationS = 20;  // > one lap of the 3 m square at 1 m/s (12 s)
+constexpr double kStartDelayS = 1.5;
+
+struct FleetRun {
+  std::vector<std::string> robots;
+  std::string file, team, dir;
+  int domain = 0;
+  std::uint64_t seed = 1;
+  double duration = kDurationS;
+  std::vector<std::string> extra;  ///< more arguments for every robot
+};
+
+std::vector<std::string> robot_args(const FleetRun& f, const std::string& robot, double epoch, double duration) {
+  std::vector<std::string> a{"run", f.file, "--robot", robot, "--seed", std::to_string(f.seed), "--duration",
+                             std::to_string(duration), "--epoch", std::to_string(epoch), "--domain",
+                             std::to_string(f.domain), "--team", f.team, "--dds-stats", f.dir};
+  a.insert(a.end(), f.extra.begin(), f.extra.end());
+  return a;
+}
+
+std::vector<Process> start_robots(const FleetRun& f, double epoch) {
+  std::vector<Process> p;
+  for (const auto& r : f.robots) p.push_back(spawn_mcdt(robot_args(f, r, epoch, f.duration), f.dir + "/" + r + ".log"));
+  return p;
+}
+
+Process start_one_process(const std::string& file, std::uint64_t seed, const std::string& log) {
+  return spawn_mcdt({"run", file, "--mode", "realtime", "--seed", std::to_string(seed), "--duration",
+                     std::to_string(kDurationS)},
+                    log);
+}
+
+/// Mean of the robots' RMS 3D over the logs; NaN when a robot is missing.
+double mean_rms(const std::vector<std::string>& logs, std::size_t robots) {
+  std::vector<double> v;
+  for (const auto& log : logs)
+    for (const auto& [id, rms] : tracking_rms_3d(read_file(log))) v.push_back(rms);
+  if (v.size() != robots) return std::nan("");
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+/// Fused RMS over `seeds` of N robots in N processes vs the fleet in one realtime process
+/// (the two run side by side, on their own clocks).
+void compare_with_one_process(const std::string& file, const std::vector<std::string>& robots, int domain_k) {
+  const std::vector<std::uint64_t> seeds{1, 2, 3};
+  double sum_multi = 0, sum_one = 0;
+  for (std::uint64_t seed : seeds) {
+    FleetRun f{robots, file, "cmp" + std::to_string(getpid()), make_temp_dir("mcdt-dds-"), test_domain(domain_k), seed};
+    ASSERT_FALSE(f.dir.empty());
+    const double epoch = unix_now_s() + kStartDelayS;
+    std::vector<Process> procs = start_robots(f, epoch);
+    procs.push_back(start_one_process(file, seed, f.dir + "/one.log"));
+    ASSERT_TRUE(wait_all(procs, kDurationS + kStartDelayS + 30)) << "a process ran past its bound";
+    std::vector<std::string> logs;
+    for (const auto& r : robots) logs.push_back(f.dir + "/" + r + ".log");
+    const double multi = mean_rms(logs, robots.size()), one = mean_rms({f.dir + "/one.log"}, robots.size());
+    ASSERT_TRUE(std::isfinite(multi) && std::isfinite(one)) << "no score in " << f.dir;
+    for (const auto& r : robots) {
+      auto acc = json_number(f.dir + "/" + r + ".world_bus_out.json", "accepted");
+      ASSERT_TRUE(acc.has_value()) << r;
+      EXPECT_GT(*acc, 0) << r << " received no teammate measurement";
+    }
+    std::printf("seed %llu: %zu processes %.3f m, one process %.3f m (RMS 3D, mean over robots)\n",
+                (unsigned long long)seed, robots.size(), multi, one);
+    sum_multi += multi;
+    sum_one += one;
+  }
+  const double multi = sum_multi / double(seeds.size()), one = sum_one / double(seeds.size());
+  // The bound: within 20 % of the one-process realtime run, averaged over seeds.
+  EXPECT_NEAR(multi, one, 0.2 * one) << "mean over " << seeds.size() << " seeds";
+}
+
+TEST(FleetProcesses, TwoProcessesTrackLikeOneProcess) { compare_with_one_process(kTwo, {"mav1", "mav2"}, 1); }
+
+TEST(FleetProcesses, ThreeProcessesTrackLikeOneProcess) {
+  compare_with_one_process(kThree, {"mav1", "mav2", "mav3"}, 2);
+}
+
+void sleep_until_unix(double t) {
+  const double ahead = t - unix_now_s();
+  if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+}
+
+TEST(FleetProcesses, KilledRobotRestartsAndHearsTeammatesWithinTwoSeconds) {
+  FleetRun f{{"mav1", "mav2"}, kTwo, "rst" + std::to_string(getpid()), make_temp_dir("mcdt-dds-"), test_domain(3), 1, 16};
+  const std::string again = make_temp_dir("mcdt-dds-restart-");
+  ASSERT_FALSE(f.dir.empty() || again.empty());
+  const double epoch = unix_now_s() + kStartDelayS;
+  Process mav1 = spawn_mcdt(robot_args(f, "mav1", epoch, 16), f.dir + "/mav1.log");
+  Process mav2 = spawn_mcdt(robot_args(f, "mav2", epoch, 16), f.dir + "/mav2.log");
+  sleep_until_unix(epoch + 5);
+  kill_hard(mav2);  // SIGKILL: no goodbye on the wire
+  sleep_until_unix(epoch + 6);
+  FleetRun restarted = f;
+  restarted.dir = again;
+  Process mav2b = spawn_mcdt(robot_args(restarted, "mav2", epoch, 8), again + "/mav2.log");
+  std::vector<int> codes;
+  ASSERT_TRUE(wait_all({mav1, mav2b}, 16 + kStartDelayS + 30, &codes)) << "a process ran past its bound";
+  EXPECT_EQ(codes[0], 0) << read_file(f.dir + "/mav1.log");
+  EXPECT_EQ(codes[1], 0) << read_file(again + "/mav2.log");
+
+  const auto first = json_number(again + "/mav2.world_bus_out.json", "first_accept_s");
+  ASSERT_TRUE(first.has_value());
+  EXPECT_GE(*first, 0.0) << "the restarted robot never received a teammate measurement";
+  EXPECT_LT(*first, 2.0) << "seconds from the restarted bridge's start to its first teammate measurement";
+  // mav1 kept tracking throughout, on its own detections while mav2 was gone.
+  const auto rms = tracking_rms_3d(read_file(f.dir + "/mav1.log"));
+  ASSERT_EQ(rms.count(1), 1u);
+  EXPECT_LT(rms.at(1), 1.5) << "mav1's track was lost";
+  const auto samples = tracking_samples(read_file(f.dir + "/mav1.log")).at(1);
+  const auto from_teammate = json_number(f.dir + "/mav1.world_bus_out.json", "accepted").value_or(0);
+  EXPECT_GT(double(samples), from_teammate) << "mav1's tracker ran on teammates' measurements only";
+}
+
+TEST(FleetProcesses, ClockOffsetIsBoundedAndReported) {
+  // mav2's clock runs 200 ms ahead: its measurements reach mav1 stamped 200 ms late in
+  // the scene, each off by at most person speed x offset.
+  constexpr double kOffsetS = 0.2, kPersonSpeed = 1.0;  // pipelines/two_drones_moving.yaml
+  FleetRun base{{"mav1", "mav2"}, kTwo, "clk0" + std::to_string(getpid()), make_temp_dir("mcdt-dds-"), test_domain(4), 1};
+  FleetRun skew = base;
+  skew.team = "clk1" + std::to_string(getpid());
+  skew.dir = make_temp_dir("mcdt-dds-");
+  skew.domain = test_domain(5);
+  const double epoch = unix_now_s() + kStartDelayS;
+  std::vector<Process> procs = start_robots(base, epoch);
+  procs.push_back(spawn_mcdt(robot_args(skew, "mav1", epoch, kDurationS), skew.dir + "/mav1.log"));
+  auto args2 = robot_args(skew, "mav2", epoch, kDurationS);
+  args2.insert(args2.end(), {"--clock-offset-ms", std::to_string(kOffsetS * 1000)});
+  procs.push_back(spawn_mcdt(args2, skew.dir + "/mav2.log"));
+  ASSERT_TRUE(wait_all(procs, kDurationS + kStartDelayS + 30));
+
+  // Reported: mav1 sees a median latency of about -200 ms and says so.
+  const auto p50 = json_number(skew.dir + "/mav1.world_bus_out.json", "p50");
+  ASSERT_TRUE(p50.has_value());
+  EXPECT_NEAR(*p50, -kOffsetS * 1000, 20.0);
+  EXPECT_NE(read_file(skew.dir + "/mav1.log").find("clocks and ours probably disagree"), std::string::npos);
+  // Bounded: mav1's error grows by no more than the offset's displacement (+20 % noise).
+  const double rms_base = tracking_rms_3d(read_file(base.dir + "/mav1.log")).at(1);
+  const double rms_skew = tracking_rms_3d(read_file(skew.dir + "/mav1.log")).at(1);
+  std::printf("mav1 RMS 3D: %.3f m without, %.3f m with mav2's clock %.0f ms ahead\n", rms_base, rms_skew,
+              kOffsetS * 1000);
+  EXPECT_LT(rms_skew, 1.2 * rms_base + kPersonSpeed * kOffsetS);
+}
+
+}  // namespace
+}  // namespace mcdt::testing
