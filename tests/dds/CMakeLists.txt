@@ -8,3 +8,4 @@ mcdt_add_gtest(mcdt_dds_bridge_test SOURCES bridge_test.cpp LIBRARIES mcdt_dds_n
 mcdt_add_gtest(mcdt_dds_fleet_test SOURCES fleet_process_test.cpp fleet_process.cpp)
 target_compile_definitions(mcdt_dds_fleet_test PRIVATE MCDT_CLI_PATH="$<TARGET_FILE:mcdt>")
 add_dependencies(mcdt_dds_fleet_test mcdt mcdt_dds mcdt_sim_world)
+mcdt_add_gtest(mcdt_dds_security_test SOURCES security_test.cpp LIBRARIES mcdt_dds_nodes)
