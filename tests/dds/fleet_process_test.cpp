@@ -132,6 +132,28 @@ TEST(FleetProcesses, KilledRobotRestartsAndHearsTeammatesWithinTwoSeconds) {
   EXPECT_GT(double(samples), from_teammate) << "mav1's tracker ran on teammates' measurements only";
 }
 
+TEST(FleetProcesses, LossAndDelayOnTheDdsPathAreCountedAndTrackingContinues) {
+  constexpr double kLoss = 0.3;
+  FleetRun f{{"mav1", "mav2"}, kTwo, "flt" + std::to_string(getpid()), make_temp_dir("mcdt-dds-"), test_domain(6), 1, 12};
+  f.extra = {"--dds-loss", "0.3", "--dds-latency-ms", "200"};
+  std::vector<int> codes;
+  ASSERT_TRUE(wait_all(start_robots(f, unix_now_s() + kStartDelayS), 12 + kStartDelayS + 30, &codes));
+  for (std::size_t i = 0; i < f.robots.size(); ++i) {
+    const std::string& r = f.robots[i];
+    EXPECT_EQ(codes[i], 0) << r;
+    const std::string stats = f.dir + "/" + r + ".world_bus_out.json";
+    const double accepted = json_number(stats, "accepted").value_or(0);
+    const double lost = json_number(stats, "lost_by_fault_model").value_or(-1);
+    ASSERT_GT(accepted, 100) << r;
+    // Binomial: the lost fraction is within 4 standard deviations of kLoss.
+    const double sd = std::sqrt(kLoss * (1 - kLoss) / accepted);
+    EXPECT_NEAR(lost / accepted, kLoss, 4 * sd) << r << ": " << lost << " of " << accepted << " lost";
+    const auto rms = tracking_rms_3d(read_file(f.dir + "/" + r + ".log"));
+    ASSERT_EQ(rms.size(), 1u) << r << " did not track";
+    EXPECT_LT(rms.begin()->second, 1.5) << r;
+  }
+}
+
 TEST(FleetProcesses, ClockOffsetIsBoundedAndReported) {
   // mav2's clock runs 200 ms ahead: its measurements reach mav1 stamped 200 ms late in
   // the scene, each off by at most person speed x offset.
