@@ -6,6 +6,8 @@
 //   - messages per second with 16 publishing participants
 //
 //   build/bin/mcdt_dds_bench
+//   scripts/make_dds_security.sh /tmp/sec 1 2 &&
+//     MCDT_DDS_BENCH_SECURITY=/tmp/sec build/bin/mcdt_dds_bench --benchmark_filter=Latency
 //
 // Everything runs on loopback (127.0.0.1, no multicast), domain from the pid.
 
@@ -15,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include <benchmark/benchmark.h>
@@ -90,8 +93,18 @@ void BM_Decode(benchmark::State& state) {
 }
 BENCHMARK(BM_Decode)->Arg(0)->Arg(1);
 
-std::unique_ptr<dds::Endpoint> open_endpoint(const std::string& topic, bool reliable = true, int depth = 64) {
+/// MCDT_DDS_BENCH_SECURITY=DIR (scripts/make_dds_security.sh DIR 1 2) runs the latency
+/// benchmarks under DDS Security: this process is robot 1, the echo process robot 2.
+std::string security_dir() {
+  const char* d = std::getenv("MCDT_DDS_BENCH_SECURITY");
+  return d ? d : "";
+}
+
+std::unique_ptr<dds::Endpoint> open_endpoint(const std::string& topic, bool reliable = true, int depth = 64,
+                                             std::uint32_t robot = 1) {
   dds::EndpointOptions o;
+  o.security_dir = security_dir();
+  o.security_robot_id = robot;
   o.domain_id = kDomain;
   o.team = kTeam;
   o.topic = topic;
@@ -130,7 +143,7 @@ void report_latency(benchmark::State& state, std::vector<double>& ms, double div
 
 /// To the echo process and back, halved: the one-way latency to another process.
 void BM_LatencyCrossProcess(benchmark::State& state) {
-  auto ping = open_endpoint("bench_ping"), pong = open_endpoint("bench_pong");
+  auto ping = open_endpoint("mcdt_bench_ping"), pong = open_endpoint("mcdt_bench_pong");
   if (!wait_matched(*pong, 1)) state.SkipWithError("the echo process was not discovered");
   const auto m = measurements(1, true);
   std::vector<double> ms;
@@ -141,7 +154,7 @@ BENCHMARK(BM_LatencyCrossProcess)->Iterations(2000)->UseRealTime();
 
 /// Two participants of this process: Cyclone delivers locally.
 void BM_LatencyInProcess(benchmark::State& state) {
-  auto a = open_endpoint("bench_local"), b = open_endpoint("bench_local");
+  auto a = open_endpoint("mcdt_bench_local"), b = open_endpoint("mcdt_bench_local");
   wait_matched(*b, 1);
   const auto m = measurements(1, true);
   std::vector<double> ms;
@@ -154,8 +167,8 @@ BENCHMARK(BM_LatencyInProcess)->Iterations(2000)->UseRealTime();
 /// participant takes everything. Items = samples received.
 void BM_Throughput16Publishers(benchmark::State& state) {
   std::vector<std::unique_ptr<dds::Endpoint>> pubs;
-  for (int i = 0; i < 16; ++i) pubs.push_back(open_endpoint("bench_many", false, 64));
-  auto sub = open_endpoint("bench_many", false, 64);
+  for (int i = 0; i < 16; ++i) pubs.push_back(open_endpoint("mcdt_bench_many", false, 64));
+  auto sub = open_endpoint("mcdt_bench_many", false, 64);
   wait_matched(*sub, 16);
   std::vector<std::unique_ptr<dds::EncodedMeasurements>> samples;
   for (std::uint32_t i = 0; i < 16; ++i) samples.push_back(dds::encode_measurements(measurements(1, true), mcdt::Stamp{1, 1, i + 1}, 1));
@@ -173,7 +186,7 @@ BENCHMARK(BM_Throughput16Publishers)->UseRealTime()->MinTime(2.0);
 
 /// The echo process: republishes every ping as a pong until killed.
 [[noreturn]] void echo_forever() {
-  auto ping = open_endpoint("bench_ping"), pong = open_endpoint("bench_pong");
+  auto ping = open_endpoint("mcdt_bench_ping", true, 64, 2), pong = open_endpoint("mcdt_bench_pong", true, 64, 2);
   for (;;) {
     (void)ping->take(64, [&](const void* s) { (void)pong->write(s); });
     std::this_thread::yield();
