@@ -76,7 +76,7 @@ void BM_EncodeAndWireBytes(benchmark::State& state) {
   const auto m = measurements(n, box);
   std::uint32_t bytes = 0;
   for (auto _ : state) {
-    auto e = dds::encode_measurements(m, mcdt::Stamp{dds::unix_now_ns(), 1, 1}, dds::unix_now_ns());
+    auto e = dds::encode_measurements(m, mcdt::Stamp{dds::unix_now_ns(), 1, 1}, dds::unix_now_ns(), kTeam);
     bytes = cdr_bytes(e->sample);
     benchmark::DoNotOptimize(bytes);
   }
@@ -87,8 +87,8 @@ BENCHMARK(BM_EncodeAndWireBytes)->Args({0, 0})->Args({1, 0})->Args({1, 1})->Args
 
 void BM_Decode(benchmark::State& state) {
   const auto m = measurements(1, state.range(0) != 0);
-  auto e = dds::encode_measurements(m, mcdt::Stamp{dds::unix_now_ns(), 1, 1}, dds::unix_now_ns());
-  const dds::WireLimits limits{2, {1}, 32};
+  auto e = dds::encode_measurements(m, mcdt::Stamp{dds::unix_now_ns(), 1, 1}, dds::unix_now_ns(), kTeam);
+  const dds::WireLimits limits{kTeam, 2, {1}, 32};
   for (auto _ : state) benchmark::DoNotOptimize(dds::decode_measurements(e->sample, limits));
 }
 BENCHMARK(BM_Decode)->Arg(0)->Arg(1);
@@ -126,7 +126,7 @@ bool wait_matched(dds::Endpoint& ep, int n) {
 
 /// One sample out on `out`, busy-polls `in` until a sample comes back; returns ms.
 double one_trip(dds::Endpoint& out, dds::Endpoint& in, const mcdt::WorldMeasurements& m) {
-  auto e = dds::encode_measurements(m, mcdt::Stamp{dds::unix_now_ns(), 1, 1}, dds::unix_now_ns());
+  auto e = dds::encode_measurements(m, mcdt::Stamp{dds::unix_now_ns(), 1, 1}, dds::unix_now_ns(), kTeam);
   const auto t0 = Clock::now();
   (void)out.write(&e->sample);
   int got = 0;
@@ -171,7 +171,7 @@ void BM_Throughput16Publishers(benchmark::State& state) {
   auto sub = open_endpoint("mcdt_bench_many", false, 64);
   wait_matched(*sub, 16);
   std::vector<std::unique_ptr<dds::EncodedMeasurements>> samples;
-  for (std::uint32_t i = 0; i < 16; ++i) samples.push_back(dds::encode_measurements(measurements(1, true), mcdt::Stamp{1, 1, i + 1}, 1));
+  for (std::uint32_t i = 0; i < 16; ++i) samples.push_back(dds::encode_measurements(measurements(1, true), mcdt::Stamp{1, 1, i + 1}, 1, kTeam));
   std::int64_t received = 0, sent = 0;
   for (auto _ : state) {
     for (int i = 0; i < 16; ++i) (void)pubs[i]->write(&samples[i]->sample);

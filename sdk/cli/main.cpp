@@ -279,7 +279,7 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   }
   if (!apply_overlays(*spec, *reg, c)) return 1;
   if (robot.active())
-    if (mcdt::Status st = mcdt::cli::make_robot_process(*spec, *reg, robot); !st.ok()) {
+    if (mcdt::Status st = mcdt::cli::make_robot_process(*spec, *reg, robot, mode); !st.ok()) {
       fmt::print(stderr, "error: --robot {}: {}\n", robot.robot, st.message());
       return 1;
     }

@@ -212,7 +212,11 @@ void add_robot_options(CLI::App* run, RobotArgs& a) {
       ->check(CLI::Range(-1e6, 1e6));
 }
 
-Status make_robot_process(PipelineSpec& spec, const PluginRegistry& registry, RobotArgs& args) {
+Status make_robot_process(PipelineSpec& spec, const PluginRegistry& registry, RobotArgs& args,
+                          const std::string& mode_override) {
+  if (mode_override == "deterministic")
+    return InvalidArgument("one robot per process needs realtime mode (its teammates are other processes on the "
+                           "wall clock); drop --mode deterministic");
   const Fleet fleet = fleet_of(spec);
   if (fleet.robots.empty()) return InvalidArgument(spec.file + ": --robot needs a fleet file (with robots:)");
   if (!fleet.robots.count(args.robot)) {

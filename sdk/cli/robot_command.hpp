@@ -38,8 +38,10 @@ void add_robot_options(CLI::App* run, RobotArgs& args);
 /// `accept: others` from a world node) now comes from a DDS bridge that also publishes
 /// this robot's own packets of that stream; world nodes stop taking other robots'
 /// packets; a world node declaring `publish_robot_ids` / `epoch_unix_s` gets this robot
-/// and the fleet's start. The mode becomes realtime.
-Status make_robot_process(PipelineSpec& spec, const PluginRegistry& registry, RobotArgs& args);
+/// and the fleet's start. The mode becomes realtime; `mode_override` (--mode) must not
+/// ask for deterministic.
+Status make_robot_process(PipelineSpec& spec, const PluginRegistry& registry, RobotArgs& args,
+                          const std::string& mode_override);
 
 /// Sleeps until the fleet's start time when it is still ahead (every process of a
 /// launched fleet starts its clock together).

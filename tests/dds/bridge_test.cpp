@@ -111,23 +111,33 @@ TEST(DdsBridge, BadSamplesAreCountedAndNeverPassedOn) {
   ASSERT_TRUE(tick_until({&rx}, [&] { return bridge(rx).matched_writers() >= 1; }));
 
   const std::int64_t now = unix_now_ns();
-  auto write = [&](WorldMeasurements m, std::uint32_t sender, const std::function<void(EncodedMeasurements&)>& spoil) {
-    auto e = encode_measurements(m, Stamp{now, 1, sender}, now);
+  auto write = [&](WorldMeasurements m, std::uint32_t sender, const std::function<void(EncodedMeasurements&)>& spoil,
+                   const std::string& in_team) {
+    auto e = encode_measurements(m, Stamp{now, 1, sender}, now, in_team);
     spoil(*e);
     ASSERT_TRUE((*raw)->write(&e->sample).ok());
   };
   auto keep = [](EncodedMeasurements&) {};
-  write(one_measurement(1), 1, keep);                                                    // good
-  write(one_measurement(1), 1, [](EncodedMeasurements& e) { e.sample.version = 99; });  // wrong version
-  write(one_measurement(9), 9, keep);                                                    // unknown robot
-  write(one_measurement(2), 2, keep);                                                    // claims our own id
+  const std::string t = team("t");
+  write(one_measurement(1), 1, keep, t);                                                    // good
+  write(one_measurement(1), 1, [](EncodedMeasurements& e) { e.sample.version = 99; }, t);  // wrong version
+  write(one_measurement(9), 9, keep, t);                                                    // unknown robot
+  write(one_measurement(2), 2, keep, t);                                                    // claims our own id
   WorldMeasurements big = one_measurement(3);
   big.measurements.resize(40, big.measurements[0]);
-  write(big, 3, keep);                                                                        // oversized
-  write(one_measurement(3), 3, [](EncodedMeasurements& e) { e.items[0].z[2] = std::nan(""); });  // malformed
+  write(big, 3, keep, t);                                                                        // oversized
+  write(one_measurement(3), 3, [](EncodedMeasurements& e) { e.items[0].z[2] = std::nan(""); }, t);  // malformed
+  // Another team's sample, as a writer in partition "*" would deliver it.
+  EndpointOptions wild = o;
+  wild.team = "*";
+  auto everywhere = Endpoint::open(&mcdt_wire_WorldMeasurements_desc, wild);
+  ASSERT_TRUE(everywhere.ok()) << everywhere.status().message();
+  ASSERT_TRUE(tick_until({&rx}, [&] { return bridge(rx).matched_writers() >= 2; }));
+  auto other = encode_measurements(one_measurement(1), Stamp{now, 2, 1}, now, team("other"));
+  ASSERT_TRUE((*everywhere)->write(&other->sample).ok());
 
   const BridgeStats& s = bridge(rx).stats();
-  ASSERT_TRUE(tick_until({&rx}, [&] { return s.accepted + s.rejected_total() >= 6; }));
+  ASSERT_TRUE(tick_until({&rx}, [&] { return s.accepted + s.rejected_total() >= 7; }));
   EXPECT_EQ(s.accepted, 1u);
   EXPECT_EQ(rx.outputs("out").size(), 1u);
   EXPECT_EQ(rx.outputs("out").at(0).stamp().robot_id, 1u);
@@ -135,6 +145,7 @@ TEST(DdsBridge, BadSamplesAreCountedAndNeverPassedOn) {
   EXPECT_EQ(s.rejected[size_t(RejectReason::kUnknownRobot)], 2u);
   EXPECT_EQ(s.rejected[size_t(RejectReason::kOversized)], 1u);
   EXPECT_EQ(s.rejected[size_t(RejectReason::kMalformed)], 1u);
+  EXPECT_EQ(s.rejected[size_t(RejectReason::kOtherTeam)], 1u);
   EXPECT_NE(s.json().find("\"unknown_robot\": 2"), std::string::npos) << s.json();
 }
 

@@ -50,7 +50,8 @@ WorldMeasurements sample_measurements() {
 }
 
 const Stamp kStamp{kUnixNs, 42, 2};
-WireLimits teammates_of_1() { return WireLimits{1, {2, 3}, 32}; }
+const std::string kTeam = "red";
+WireLimits teammates_of_1() { return WireLimits{kTeam, 1, {2, 3}, 32}; }
 
 Rejection rejected(const DecodeResult<WorldMeasurements>& r) {
   EXPECT_TRUE(std::holds_alternative<Rejection>(r)) << "accepted";
@@ -59,7 +60,7 @@ Rejection rejected(const DecodeResult<WorldMeasurements>& r) {
 
 TEST(WireCodec, MeasurementsRoundTripEveryField) {
   const WorldMeasurements m = sample_measurements();
-  auto e = encode_measurements(m, kStamp, kUnixNs + 5);
+  auto e = encode_measurements(m, kStamp, kUnixNs + 5, kTeam);
   auto r = decode_measurements(e->sample, teammates_of_1());
   ASSERT_TRUE(std::holds_alternative<Decoded<WorldMeasurements>>(r)) << std::get<Rejection>(r).detail;
   const auto& d = std::get<Decoded<WorldMeasurements>>(r);
@@ -101,32 +102,43 @@ TEST(WireCodec, PoseRoundTrips) {
   p.pose.rpy = {0.1, 0.2, 0.3};
   p.covariance(0, 1) = p.covariance(1, 0) = 0.01;
   p.covariance.diagonal().setConstant(0.1);
-  auto r = decode_pose(encode_pose(p, kStamp, kUnixNs), teammates_of_1());
+  auto r = decode_pose(encode_pose(p, kStamp, kUnixNs, kTeam), teammates_of_1());
   ASSERT_TRUE(std::holds_alternative<Decoded<PoseWithCovariance>>(r));
   EXPECT_EQ(std::get<Decoded<PoseWithCovariance>>(r).message.covariance, p.covariance);
   EXPECT_EQ(std::get<Decoded<PoseWithCovariance>>(r).stamp, kStamp);
 }
 
 TEST(WireCodec, RejectsWrongVersion) {
-  auto e = encode_measurements(sample_measurements(), kStamp, kUnixNs);
+  auto e = encode_measurements(sample_measurements(), kStamp, kUnixNs, kTeam);
   e->sample.version = mcdt_wire_FORMAT_VERSION + 1;
   EXPECT_EQ(rejected(decode_measurements(e->sample, teammates_of_1())).reason, RejectReason::kWrongVersion);
 }
 
 TEST(WireCodec, RejectsUnknownOwnAndZeroRobotIds) {
   for (std::uint32_t id : {7u, 1u, 0u}) {  // not a teammate, ourselves, nobody
-    auto e = encode_measurements(sample_measurements(), Stamp{kUnixNs, 1, id}, kUnixNs);
+    auto e = encode_measurements(sample_measurements(), Stamp{kUnixNs, 1, id}, kUnixNs, kTeam);
     EXPECT_EQ(rejected(decode_measurements(e->sample, teammates_of_1())).reason, RejectReason::kUnknownRobot) << id;
   }
   // An empty teammate list accepts any other id.
-  auto e = encode_measurements(sample_measurements(), Stamp{kUnixNs, 1, 7}, kUnixNs);
-  EXPECT_TRUE(std::holds_alternative<Decoded<WorldMeasurements>>(decode_measurements(e->sample, WireLimits{1, {}, 32})));
+  auto e = encode_measurements(sample_measurements(), Stamp{kUnixNs, 1, 7}, kUnixNs, kTeam);
+  EXPECT_TRUE(std::holds_alternative<Decoded<WorldMeasurements>>(decode_measurements(e->sample, WireLimits{kTeam, 1, {}, 32})));
+}
+
+TEST(WireCodec, RejectsAnotherTeamsSamples) {
+  // A writer in partition "*" reaches every team: the team in the sample is checked too.
+  auto e = encode_measurements(sample_measurements(), kStamp, kUnixNs, "blue");
+  const Rejection r = rejected(decode_measurements(e->sample, teammates_of_1()));
+  EXPECT_EQ(r.reason, RejectReason::kOtherTeam);
+  EXPECT_NE(r.detail.find("'blue'"), std::string::npos) << r.detail;
+  auto m = encode_measurements(sample_measurements(), kStamp, kUnixNs, kTeam);
+  m->sample.team = nullptr;
+  EXPECT_EQ(rejected(decode_measurements(m->sample, teammates_of_1())).reason, RejectReason::kMalformed);
 }
 
 TEST(WireCodec, RejectsOversized) {
   WorldMeasurements m = sample_measurements();
   m.measurements.resize(33, m.measurements[1]);
-  auto e = encode_measurements(m, kStamp, kUnixNs);
+  auto e = encode_measurements(m, kStamp, kUnixNs, kTeam);
   EXPECT_EQ(rejected(decode_measurements(e->sample, teammates_of_1())).reason, RejectReason::kOversized);
 }
 
@@ -152,7 +164,7 @@ TEST(WireCodec, RejectsMalformedSamples) {
       {"sequence without buffer", [](EncodedMeasurements& e) { e.sample.measurements._buffer = nullptr; }},
   };
   for (const Case& c : cases) {
-    auto e = encode_measurements(sample_measurements(), kStamp, kUnixNs);
+    auto e = encode_measurements(sample_measurements(), kStamp, kUnixNs, kTeam);
     c.spoil(*e);
     const Rejection r = rejected(decode_measurements(e->sample, teammates_of_1()));
     EXPECT_EQ(r.reason, RejectReason::kMalformed) << c.what;
@@ -162,7 +174,7 @@ TEST(WireCodec, RejectsMalformedSamples) {
 
 TEST(WireCodec, RejectsMalformedPose) {
   PoseWithCovariance p;
-  auto s = encode_pose(p, kStamp, kUnixNs);
+  auto s = encode_pose(p, kStamp, kUnixNs, kTeam);
   s.pose.pose.rpy[2] = std::numeric_limits<double>::infinity();
   auto r = decode_pose(s, teammates_of_1());
   ASSERT_TRUE(std::holds_alternative<Rejection>(r));

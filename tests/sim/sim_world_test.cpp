@@ -1,6 +1,7 @@
 // The simulated world: its boxes are the projections of the person (so the measurement
 // model inverts them exactly), the paths are what the scenario says, commands fly.
 
+#include <chrono>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -174,6 +175,57 @@ TEST(SimWorld, RejectsBadParameters) {
   st = r2.open({{"scenario", std::string("dance")}});
   EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message().find("scenario"), std::string::npos) << st.message();
+}
+
+}  // namespace
+
+namespace {
+
+// One robot per process (docs/distributed.md): a world that publishes robot 2 only
+// publishes exactly robot 2's packets of the whole fleet's world, same noise draws.
+TEST(SimWorld, PublishingOneRobotKeepsItsPacketsOfTheFleetRun) {
+  auto fleet = open_world({{"robot_ids", std::vector<double>{1, 2, 3}}});
+  auto one = open_world({{"robot_ids", std::vector<double>{1, 2, 3}}, {"publish_robot_ids", std::vector<double>{2}}});
+  for (int k = 0; k < 20; ++k) {
+    tick(fleet, 0.025 * k);
+    tick(one, 0.025 * k);
+  }
+  std::vector<mcdt::Packet> fleet_poses;
+  for (const auto& p : fleet.outputs("pose"))
+    if (p.stamp().robot_id == 2) fleet_poses.push_back(p);
+  const auto& poses = one.outputs("pose");
+  ASSERT_EQ(poses.size(), fleet_poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(poses[i].stamp(), fleet_poses[i].stamp());
+    EXPECT_EQ(poses[i].get<mcdt::PoseWithCovariance>()->pose.position,
+              fleet_poses[i].get<mcdt::PoseWithCovariance>()->pose.position);
+  }
+  EXPECT_EQ(one.outputs("camera").size(), 1u);
+  for (const auto& v : one.outputs("view")) EXPECT_EQ(v.stamp().robot_id, 2u);
+}
+
+TEST(SimWorld, PublishRobotIdsMustBeSimulated) {
+  auto r = NodeRunner::create<mcdt::sim::SimWorldNode>();
+  auto st = r.open({{"robot_ids", std::vector<double>{1, 2}}, {"publish_robot_ids", std::vector<double>{5}}});
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("publish_robot_ids has 5"), std::string::npos) << st.message();
+}
+
+TEST(SimWorld, EpochPutsThePersonWhereTheScenarioIsNow) {
+  // Square of 3 m at 1 m/s: 5 s after the epoch the person is 3 m east, 2 m north.
+  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  auto r = NodeRunner::create<mcdt::sim::SimWorldNode>();
+  mcdt::NodeContext ctx;
+  ctx.deterministic = false;
+  ASSERT_TRUE(r.open({{"scenario", std::string("square")}, {"epoch_unix_s", now - 5.0}}, ctx).ok());
+  tick(r, 100.0);
+  const auto* truth = r.outputs("truth").at(0).get<mcdt::GroundTruth>();
+  ASSERT_NE(truth, nullptr);
+  EXPECT_NEAR(truth->person_position.x(), 3.0, 0.05);  // 0.05 m: 50 ms between `now` and the tick
+  EXPECT_NEAR(truth->person_position.y(), 2.0, 0.05);
+  // Deterministic runs start at 0: an epoch there is a mistake.
+  auto d = NodeRunner::create<mcdt::sim::SimWorldNode>();
+  EXPECT_FALSE(d.open({{"epoch_unix_s", now}}).ok());
 }
 
 }  // namespace

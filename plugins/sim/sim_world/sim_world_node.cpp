@@ -164,6 +164,11 @@ double SimWorldNode::seconds_since_epoch() const {
   return std::max(0.0, now - epoch_unix_s_);
 }
 
+void SimWorldNode::catch_up_with_epoch() {
+  // In steps no longer than a 40 Hz tick: the random walk turns at its own times.
+  for (double left = seconds_since_epoch(); left > 0; left -= 0.025) person_->step(std::min(left, 0.025));
+}
+
 Status SimWorldNode::process(ProcessContext& ctx) {
   if (!ctx.is_tick()) {
     const ControlCommand* cmd = ctx.get<ControlCommand>("commands");
@@ -175,7 +180,10 @@ Status SimWorldNode::process(ProcessContext& ctx) {
   const double dt = started_ ? seconds(ctx.now() - last_tick_) : 0.0;
   if (dt < 0) return InvalidArgument("clock went backwards");
   last_tick_ = ctx.now();
-  person_->step(started_ ? dt : seconds_since_epoch());
+  if (started_)
+    person_->step(dt);
+  else
+    catch_up_with_epoch();
   for (auto& r : robots_) {
     r.step(dt, bias_rng_);
     if (replay_) r.set_pose(replay_->at(r.id(), ctx.now()));

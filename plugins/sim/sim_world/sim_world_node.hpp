@@ -45,8 +45,10 @@ class SimWorldNode : public Node {
  private:
   void publish(ProcessContext& ctx);
   bool publishes(std::uint32_t robot_id) const;
-  /// How far the scenario is past epoch_unix_s now (0 without an epoch): the first step.
+  /// How far the scenario is past epoch_unix_s now (0 without an epoch).
   double seconds_since_epoch() const;
+  /// First tick: the person walks to where the scenario is at this time.
+  void catch_up_with_epoch();
 
   std::unique_ptr<PersonMotion> person_;
   double person_height_ = 1.69;

@@ -25,8 +25,9 @@ struct Wire<WorldMeasurements> {
   static DecodeResult<WorldMeasurements> decode(const void* s, const WireLimits& l) {
     return decode_measurements(*static_cast<const Sample*>(s), l);
   }
-  static Status write(Endpoint& ep, const WorldMeasurements& m, const Stamp& unix_stamp, std::int64_t now) {
-    auto encoded = encode_measurements(m, unix_stamp, now);
+  static Status write(Endpoint& ep, const WorldMeasurements& m, const Stamp& unix_stamp, std::int64_t now,
+                      const std::string& team) {
+    auto encoded = encode_measurements(m, unix_stamp, now, team);
     return ep.write(&encoded->sample);
   }
 };
@@ -38,8 +39,9 @@ struct Wire<PoseWithCovariance> {
   static DecodeResult<PoseWithCovariance> decode(const void* s, const WireLimits& l) {
     return decode_pose(*static_cast<const Sample*>(s), l);
   }
-  static Status write(Endpoint& ep, const PoseWithCovariance& p, const Stamp& unix_stamp, std::int64_t now) {
-    const Sample sample = encode_pose(p, unix_stamp, now);
+  static Status write(Endpoint& ep, const PoseWithCovariance& p, const Stamp& unix_stamp, std::int64_t now,
+                      const std::string& team) {
+    const Sample sample = encode_pose(p, unix_stamp, now, team);
     return ep.write(&sample);
   }
 };
@@ -98,6 +100,7 @@ Status DdsBridgeNode<Message>::open(const Params& p, const NodeContext& context)
   o.security_dir = p.get<std::string>("security");
   o.security_robot_id = context.robot_id;
   limits_ = WireLimits{};
+  limits_.team = o.team;
   limits_.own_robot_id = context.robot_id;
   for (double id : p.get<std::vector<double>>("robot_ids"))
     if (static_cast<std::uint32_t>(id) != context.robot_id) limits_.known_robot_ids.push_back(static_cast<std::uint32_t>(id));
@@ -128,7 +131,7 @@ Status DdsBridgeNode<Message>::publish(ProcessContext& ctx) {
   Stamp s = ctx.stamp();
   s.capture_time = to_unix(s.capture_time, unix_minus_steady_ns(), clock_skew_ns_);
   // A skewed clock is skewed for both stamps: the receiver sees it as a latency off by it.
-  if (Status st = Wire<Message>::write(*endpoint_, *m, s, unix_now_ns() + clock_skew_ns_); !st.ok()) {
+  if (Status st = Wire<Message>::write(*endpoint_, *m, s, unix_now_ns() + clock_skew_ns_, limits_.team); !st.ok()) {
     ++stats_.publish_errors;  // a network error must not stop the robot: it keeps its own track
     return ctx.did_not_run(st.message());
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <mcdt/estimation/covariance.hpp>
 
@@ -29,11 +30,16 @@ bool all_finite(const double* a, std::size_t n) {
 Rejection malformed(std::string detail) { return {RejectReason::kMalformed, std::move(detail)}; }
 
 /// The sender and the stamp, common to every sample type.
-std::optional<Rejection> check_header(std::uint16_t version, std::uint32_t sender, const mcdt_wire_Stamp& stamp,
-                                      const WireLimits& limits) {
+constexpr std::size_t kMaxTeamName = 256;
+
+std::optional<Rejection> check_header(std::uint16_t version, std::uint32_t sender, const char* team,
+                                      const mcdt_wire_Stamp& stamp, const WireLimits& limits) {
   if (version != mcdt_wire_FORMAT_VERSION)
     return Rejection{RejectReason::kWrongVersion, "format version " + std::to_string(version) + ", expected " +
                                                        std::to_string(mcdt_wire_FORMAT_VERSION)};
+  if (team == nullptr || std::strlen(team) > kMaxTeamName) return malformed("team name missing or too long");
+  if (limits.team != team)
+    return Rejection{RejectReason::kOtherTeam, "team '" + std::string(team) + "', not '" + limits.team + "'"};
   const auto& known = limits.known_robot_ids;
   if (sender == 0 || sender == limits.own_robot_id ||
       (!known.empty() && std::find(known.begin(), known.end(), sender) == known.end()))
@@ -169,13 +175,14 @@ const char* to_string(RejectReason r) {
     case RejectReason::kWrongVersion: return "wrong_version";
     case RejectReason::kUnknownRobot: return "unknown_robot";
     case RejectReason::kOversized: return "oversized";
+    case RejectReason::kOtherTeam: return "other_team";
     case RejectReason::kCount: break;
   }
   return "?";
 }
 
 DecodeResult<WorldMeasurements> decode_measurements(const mcdt_wire_WorldMeasurements& s, const WireLimits& limits) {
-  if (auto r = check_header(s.version, s.sender_id, s.stamp, limits)) return *r;
+  if (auto r = check_header(s.version, s.sender_id, s.team, s.stamp, limits)) return *r;
   const auto n = s.measurements._length;
   if (n > limits.max_measurements)
     return Rejection{RejectReason::kOversized, std::to_string(n) + " measurements, at most " +
@@ -194,7 +201,7 @@ DecodeResult<WorldMeasurements> decode_measurements(const mcdt_wire_WorldMeasure
 }
 
 DecodeResult<PoseWithCovariance> decode_pose(const mcdt_wire_PoseSample& s, const WireLimits& limits) {
-  if (auto r = check_header(s.version, s.sender_id, s.stamp, limits)) return *r;
+  if (auto r = check_header(s.version, s.sender_id, s.team, s.stamp, limits)) return *r;
   Decoded<PoseWithCovariance> out;
   if (auto r = decode_pose_cov(s.pose, out.message, "pose")) return *r;
   out.stamp = to_stamp(s.stamp);
@@ -203,8 +210,9 @@ DecodeResult<PoseWithCovariance> decode_pose(const mcdt_wire_PoseSample& s, cons
 }
 
 std::unique_ptr<EncodedMeasurements> encode_measurements(const WorldMeasurements& m, const Stamp& stamp,
-                                                         std::int64_t publish_time_unix_ns) {
+                                                         std::int64_t publish_time_unix_ns, const std::string& team) {
   auto e = std::make_unique<EncodedMeasurements>();
+  e->team = team;
   const std::size_t n = m.measurements.size();
   e->items.resize(n);
   e->boxes.resize(n);
@@ -223,6 +231,7 @@ std::unique_ptr<EncodedMeasurements> encode_measurements(const WorldMeasurements
   auto& s = e->sample;
   s.version = mcdt_wire_FORMAT_VERSION;
   s.sender_id = stamp.robot_id;
+  s.team = e->team.data();
   s.stamp = from_stamp(stamp);
   s.publish_time_unix_ns = publish_time_unix_ns;
   s.robot_pose = encode_pose_cov(m.robot_pose);
@@ -232,10 +241,12 @@ std::unique_ptr<EncodedMeasurements> encode_measurements(const WorldMeasurements
   return e;
 }
 
-mcdt_wire_PoseSample encode_pose(const PoseWithCovariance& p, const Stamp& stamp, std::int64_t publish_time_unix_ns) {
+mcdt_wire_PoseSample encode_pose(const PoseWithCovariance& p, const Stamp& stamp, std::int64_t publish_time_unix_ns,
+                                 const std::string& team) {
   mcdt_wire_PoseSample s{};
   s.version = mcdt_wire_FORMAT_VERSION;
   s.sender_id = stamp.robot_id;
+  s.team = const_cast<char*>(team.c_str());  // the C type is not const; the writer only reads it
   s.stamp = from_stamp(stamp);
   s.publish_time_unix_ns = publish_time_unix_ns;
   s.pose = encode_pose_cov(p);

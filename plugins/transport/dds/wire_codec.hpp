@@ -8,7 +8,7 @@
 /// convert it or say why not. Nothing here touches DDS entities.
 ///
 /// \code
-///   WireLimits limits{.own_robot_id = 1, .known_robot_ids = {2, 3}, .max_measurements = 32};
+///   WireLimits limits{"red", 1, {2, 3}, 32};   // team, own id, teammates, max measurements
 ///   auto decoded = decode_measurements(sample, limits);
 ///   if (!decoded) counters.reject(decoded.error().reason);   // never passed on
 /// \endcode
@@ -28,7 +28,7 @@
 namespace mcdt::transport::dds {
 
 /// Why a received sample was dropped (each is counted separately).
-enum class RejectReason { kMalformed, kWrongVersion, kUnknownRobot, kOversized, kCount };
+enum class RejectReason { kMalformed, kWrongVersion, kUnknownRobot, kOversized, kOtherTeam, kCount };
 const char* to_string(RejectReason r);
 
 struct Rejection {
@@ -38,6 +38,7 @@ struct Rejection {
 
 /// What a receiver accepts.
 struct WireLimits {
+  std::string team;                          ///< samples of another team are refused
   std::uint32_t own_robot_id = 0;            ///< samples claiming this id are refused
   std::vector<std::uint32_t> known_robot_ids;  ///< teammates; empty: any other nonzero id
   std::uint32_t max_measurements = 32;       ///< per sample
@@ -63,13 +64,16 @@ DecodeResult<PoseWithCovariance> decode_pose(const mcdt_wire_PoseSample& sample,
 /// copy it, while the sample is written. `stamp.capture_time` must already be UNIX ns.
 struct EncodedMeasurements {
   mcdt_wire_WorldMeasurements sample{};
+  std::string team;
   std::vector<mcdt_wire_WorldMeasurement> items;
   std::vector<mcdt_wire_BoxObservation> boxes;
   std::vector<std::vector<double>> mount_covariances;
   std::vector<mcdt_wire_Pose6> linearization_poses;
 };
 std::unique_ptr<EncodedMeasurements> encode_measurements(const WorldMeasurements& m, const Stamp& stamp,
-                                                         std::int64_t publish_time_unix_ns);
-mcdt_wire_PoseSample encode_pose(const PoseWithCovariance& p, const Stamp& stamp, std::int64_t publish_time_unix_ns);
+                                                         std::int64_t publish_time_unix_ns, const std::string& team);
+/// The sample points at `team`: keep it alive while the sample is written.
+mcdt_wire_PoseSample encode_pose(const PoseWithCovariance& p, const Stamp& stamp, std::int64_t publish_time_unix_ns,
+                                 const std::string& team);
 
 }  // namespace mcdt::transport::dds
