@@ -2,6 +2,7 @@
 // fleet in one realtime process. Every process is bounded in time (killed past it);
 // each test has its own DDS domain and team names.
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -68,7 +69,11 @@ double mean_rms(const std::vector<std::string>& logs, std::size_t robots) {
 /// Fused RMS over `seeds` of N robots in N processes vs the fleet in one realtime process
 /// (the two run side by side, on their own clocks).
 void compare_with_one_process(const std::string& file, const std::vector<std::string>& robots, int domain_k) {
-  const std::vector<std::uint64_t> seeds{1, 2, 3};
+  // Realtime runs are not repeatable (thread timing decides which frames the detector
+  // sees), so each seed's pair scatters: over 12 pairs of 20 s runs the relative
+  // difference had sd 15 % (28 % with one 82 % outlier). The mean over n = 5 seeds has
+  // sd 15-28 % / sqrt(5) = 7-12 %, so the 20 % bound sits 1.6-3 sd out.
+  const std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5};
   double sum_multi = 0, sum_one = 0;
   for (std::uint64_t seed : seeds) {
     FleetRun f{robots, file, "cmp" + std::to_string(getpid()), make_temp_dir("mcdt-dds-"), test_domain(domain_k), seed};
@@ -101,6 +106,34 @@ TEST(FleetProcesses, TwoProcessesTrackLikeOneProcess) { compare_with_one_process
 
 TEST(FleetProcesses, ThreeProcessesTrackLikeOneProcess) {
   compare_with_one_process(kThree, {"mav1", "mav2", "mav3"}, 2);
+}
+
+TEST(FleetProcesses, LaunchStartsEveryRobotAndStopsThemTogether) {
+  const std::string dir = make_temp_dir("mcdt-dds-");
+  const std::string domain = std::to_string(test_domain(7)), team = "lch" + std::to_string(getpid());
+  // Runs to its end: every robot's process tracked and its bridges heard the teammate.
+  std::vector<int> codes;
+  ASSERT_TRUE(wait_all({spawn_mcdt({"launch", kTwo, "--duration", "5", "--start-delay", "1", "--log-dir", dir,
+                                    "--dds-stats", dir, "--domain", domain, "--team", team},
+                                   dir + "/launch.log")},
+                       40, &codes));
+  EXPECT_EQ(codes[0], 0) << read_file(dir + "/launch.log");
+  for (std::uint32_t id : {1u, 2u}) {
+    const std::string r = "mav" + std::to_string(id);
+    EXPECT_EQ(tracking_rms_3d(read_file(dir + "/" + r + ".log")).count(id), 1u) << r;
+    EXPECT_GT(json_number(dir + "/" + r + ".world_bus_out.json", "accepted").value_or(0), 0) << r;
+  }
+  // Stopped early (SIGTERM to the launcher): every robot stops, with its summary.
+  Process launch = spawn_mcdt({"launch", kTwo, "--duration", "60", "--start-delay", "1", "--log-dir", dir,
+                               "--domain", domain, "--team", team},
+                              dir + "/launch2.log");
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  kill(launch.pid, SIGTERM);
+  ASSERT_TRUE(wait_all({launch}, 15, &codes)) << "the launcher did not stop its robots";
+  EXPECT_EQ(codes[0], 0) << read_file(dir + "/launch2.log");
+  for (const char* r : {"mav1", "mav2"})
+    EXPECT_NE(read_file(dir + "/" + r + ".log").find("realtime mode"), std::string::npos) << r << " did not stop cleanly";
+  remove_on_success(dir);
 }
 
 TEST(FleetProcesses, RobotModeErrorsSayWhy) {
