@@ -174,16 +174,20 @@ TEST(FleetProcesses, KilledRobotRestartsAndHearsTeammatesWithinTwoSeconds) {
   sleep_until_unix(epoch + 6);
   FleetRun restarted = f;
   restarted.dir = again;
+  const double restarted_at = unix_now_s();
   Process mav2b = spawn_mcdt(robot_args(restarted, "mav2", epoch, 8), again + "/mav2.log");
   std::vector<int> codes;
   ASSERT_TRUE(wait_all({mav1, mav2b}, 16 + kStartDelayS + 30, &codes)) << "a process ran past its bound";
   EXPECT_EQ(codes[0], 0) << read_file(f.dir + "/mav1.log");
   EXPECT_EQ(codes[1], 0) << read_file(again + "/mav2.log");
 
-  const auto first = json_number(again + "/mav2.world_bus_out.json", "first_accept_s");
+  const auto first = json_number(again + "/mav2.world_bus_out.json", "first_accept_unix_s");
   ASSERT_TRUE(first.has_value());
-  EXPECT_GE(*first, 0.0) << "the restarted robot never received a teammate measurement";
-  EXPECT_LT(*first, 2.0) << "seconds from the restarted bridge's start to its first teammate measurement";
+  ASSERT_GE(*first, 0.0) << "the restarted robot never received a teammate measurement";
+  // From the restarted process's start (exec, plugin loading, discovery) to its first
+  // teammate measurement.
+  EXPECT_LT(*first - restarted_at, 2.0);
+  std::printf("restarted mav2: first teammate measurement %.3f s after its process started\n", *first - restarted_at);
   // mav1 kept tracking throughout, on its own detections while mav2 was gone.
   const auto rms = tracking_rms_3d(read_file(f.dir + "/mav1.log"));
   ASSERT_EQ(rms.count(1), 1u);

@@ -34,9 +34,9 @@ std::string BridgeStats::json() const {
   auto num = [](double x) { return std::isfinite(x) ? fmt::format("{:.4f}", x) : std::string("null"); };
   return fmt::format(
       "{{\"published\": {}, \"publish_errors\": {}, \"accepted\": {}, \"lost_by_fault_model\": {}, "
-      "\"rejected_total\": {}, \"rejected\": {{{}}}, \"first_accept_s\": {:.4f}, "
+      "\"rejected_total\": {}, \"rejected\": {{{}}}, \"first_accept_s\": {:.4f}, \"first_accept_unix_s\": {:.4f}, "
       "\"latency_ms\": {{\"n\": {}, \"p50\": {}, \"p99\": {}}}}}\n",
-      published, publish_errors, accepted, lost_by_fault_model, rejected_total(), rej, first_accept_s, latency_ms.size(),
+      published, publish_errors, accepted, lost_by_fault_model, rejected_total(), rej, first_accept_s, first_accept_unix_s, latency_ms.size(),
       num(quantile(latency_ms, 0.5)), num(quantile(latency_ms, 0.99)));
 }
 

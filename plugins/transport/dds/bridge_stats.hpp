@@ -21,6 +21,7 @@ struct BridgeStats {
   std::uint64_t lost_by_fault_model = 0;
   std::array<std::uint64_t, static_cast<std::size_t>(RejectReason::kCount)> rejected{};
   double first_accept_s = -1;  ///< from open() to the first accepted sample (-1: none yet)
+  double first_accept_unix_s = -1;  ///< when that was, UNIX time
   std::vector<double> latency_ms;  ///< publish (sender's clock) to take (ours), per accepted sample
 
   void reject(RejectReason r) { ++rejected[static_cast<std::size_t>(r)]; }

@@ -159,8 +159,10 @@ Status DdsBridgeNode<Message>::receive(ProcessContext& ctx) {
 
 template <class Message>
 void DdsBridgeNode<Message>::pass_on(ProcessContext& ctx, Decoded<Message>&& d, std::int64_t offset) {
-  if (stats_.accepted++ == 0)
+  if (stats_.accepted++ == 0) {
     stats_.first_accept_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count();
+    stats_.first_accept_unix_s = static_cast<double>(unix_now_ns()) * 1e-9;
+  }
   stats_.add_latency(static_cast<double>(unix_now_ns() - d.publish_time_unix_ns) * 1e-6);
   auto& rng = ctx.rng();
   std::uniform_real_distribution<double> uni(0.0, 1.0);
