@@ -172,6 +172,20 @@ TEST(WireCodec, RejectsMalformedSamples) {
   }
 }
 
+TEST(WireCodec, RejectsStampsFarFromOurClock) {
+  WireLimits limits = teammates_of_1();
+  limits.max_time_difference_ns = 60 * kNsPerSecond;
+  limits.now_unix_ns = kUnixNs;
+  auto at = [&](std::int64_t capture, std::int64_t publish) {
+    auto e = encode_measurements(sample_measurements(), Stamp{capture, 1, 2}, publish, kTeam);
+    return decode_measurements(e->sample, limits);
+  };
+  EXPECT_TRUE(std::holds_alternative<Decoded<WorldMeasurements>>(at(kUnixNs - 59 * kNsPerSecond, kUnixNs)));
+  EXPECT_EQ(rejected(at(kUnixNs + 61 * kNsPerSecond, kUnixNs)).reason, RejectReason::kMalformed);
+  EXPECT_EQ(rejected(at(kUnixNs, std::numeric_limits<std::int64_t>::min())).reason, RejectReason::kMalformed);
+  EXPECT_EQ(rejected(at(std::numeric_limits<std::int64_t>::max(), kUnixNs)).reason, RejectReason::kMalformed);
+}
+
 TEST(WireCodec, RejectsMalformedPose) {
   PoseWithCovariance p;
   auto s = encode_pose(p, kStamp, kUnixNs, kTeam);

@@ -74,6 +74,8 @@ NodeDescriptor DdsBridgeNode<Message>::describe_as(const char* type_name, const 
       .param({"robot_ids", ParamType::kDoubleList, std::vector<double>{}, 1.0, 4294967295.0, {}, {},
               "teammates' robot ids accepted (empty: any id but our own)"})
       .param(param_int("max_measurements", 32, 0, 100000, "larger samples are rejected as oversized"))
+      .param(param_double("max_time_difference_s", 60.0, 0.0, 1e6,
+                          "stamps further than this from our clock are malformed (0: unchecked), s"))
       .param(param_double("loss", 0.0, 0.0, 1.0, "fault model: probability a received sample is dropped"))
       .param(param_double("latency_ms", 0.0, 0.0, 60000.0, "fault model: added delay of received samples, ms"))
       .param(param_double("jitter_ms", 0.0, 0.0, 60000.0, "fault model: stddev of an extra half-normal delay, ms"))
@@ -105,6 +107,7 @@ Status DdsBridgeNode<Message>::open(const Params& p, const NodeContext& context)
   for (double id : p.get<std::vector<double>>("robot_ids"))
     if (static_cast<std::uint32_t>(id) != context.robot_id) limits_.known_robot_ids.push_back(static_cast<std::uint32_t>(id));
   limits_.max_measurements = static_cast<std::uint32_t>(p.get<std::int64_t>("max_measurements"));
+  limits_.max_time_difference_ns = from_seconds(p.get<double>("max_time_difference_s"));
   loss_ = p.get<double>("loss");
   latency_ms_ = p.get<double>("latency_ms");
   jitter_ms_ = p.get<double>("jitter_ms");
@@ -142,6 +145,7 @@ Status DdsBridgeNode<Message>::publish(ProcessContext& ctx) {
 template <class Message>
 Status DdsBridgeNode<Message>::receive(ProcessContext& ctx) {
   const std::int64_t offset = unix_minus_steady_ns();
+  limits_.now_unix_ns = unix_now_ns();
   auto taken = endpoint_->take(1024, [&](const void* sample) {
     auto decoded = Wire<Message>::decode(sample, limits_);
     if (auto* bad = std::get_if<Rejection>(&decoded)) {

@@ -32,8 +32,14 @@ Rejection malformed(std::string detail) { return {RejectReason::kMalformed, std:
 /// The sender and the stamp, common to every sample type.
 constexpr std::size_t kMaxTeamName = 256;
 
+bool within(std::int64_t t, const WireLimits& limits) {
+  if (limits.max_time_difference_ns <= 0) return true;
+  // |t - now| <= max, written so that no hostile t overflows
+  return t >= limits.now_unix_ns - limits.max_time_difference_ns && t <= limits.now_unix_ns + limits.max_time_difference_ns;
+}
+
 std::optional<Rejection> check_header(std::uint16_t version, std::uint32_t sender, const char* team,
-                                      const mcdt_wire_Stamp& stamp, const WireLimits& limits) {
+                                      const mcdt_wire_Stamp& stamp, std::int64_t publish_time, const WireLimits& limits) {
   if (version != mcdt_wire_FORMAT_VERSION)
     return Rejection{RejectReason::kWrongVersion, "format version " + std::to_string(version) + ", expected " +
                                                        std::to_string(mcdt_wire_FORMAT_VERSION)};
@@ -47,6 +53,9 @@ std::optional<Rejection> check_header(std::uint16_t version, std::uint32_t sende
   if (stamp.robot_id != sender)
     return malformed("stamp robot " + std::to_string(stamp.robot_id) + " differs from sender " + std::to_string(sender));
   if (stamp.capture_time_unix_ns <= 0) return malformed("capture time is not a positive UNIX time");
+  if (!within(stamp.capture_time_unix_ns, limits) || !within(publish_time, limits))
+    return malformed("capture or publish time more than " + std::to_string(limits.max_time_difference_ns / kNsPerSecond) +
+                     " s from our clock");
   return std::nullopt;
 }
 
@@ -182,7 +191,7 @@ const char* to_string(RejectReason r) {
 }
 
 DecodeResult<WorldMeasurements> decode_measurements(const mcdt_wire_WorldMeasurements& s, const WireLimits& limits) {
-  if (auto r = check_header(s.version, s.sender_id, s.team, s.stamp, limits)) return *r;
+  if (auto r = check_header(s.version, s.sender_id, s.team, s.stamp, s.publish_time_unix_ns, limits)) return *r;
   const auto n = s.measurements._length;
   if (n > limits.max_measurements)
     return Rejection{RejectReason::kOversized, std::to_string(n) + " measurements, at most " +
@@ -201,7 +210,7 @@ DecodeResult<WorldMeasurements> decode_measurements(const mcdt_wire_WorldMeasure
 }
 
 DecodeResult<PoseWithCovariance> decode_pose(const mcdt_wire_PoseSample& s, const WireLimits& limits) {
-  if (auto r = check_header(s.version, s.sender_id, s.team, s.stamp, limits)) return *r;
+  if (auto r = check_header(s.version, s.sender_id, s.team, s.stamp, s.publish_time_unix_ns, limits)) return *r;
   Decoded<PoseWithCovariance> out;
   if (auto r = decode_pose_cov(s.pose, out.message, "pose")) return *r;
   out.stamp = to_stamp(s.stamp);

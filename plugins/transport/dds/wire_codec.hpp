@@ -9,6 +9,7 @@
 ///
 /// \code
 ///   WireLimits limits{"red", 1, {2, 3}, 32};   // team, own id, teammates, max measurements
+///   limits.max_time_difference_ns = 60 * kNsPerSecond;  limits.now_unix_ns = unix_now_ns();
 ///   auto decoded = decode_measurements(sample, limits);
 ///   if (!decoded) counters.reject(decoded.error().reason);   // never passed on
 /// \endcode
@@ -42,6 +43,11 @@ struct WireLimits {
   std::uint32_t own_robot_id = 0;            ///< samples claiming this id are refused
   std::vector<std::uint32_t> known_robot_ids;  ///< teammates; empty: any other nonzero id
   std::uint32_t max_measurements = 32;       ///< per sample
+  /// When > 0: capture and publish times further than this from `now_unix_ns` (the
+  /// receiver's clock) are malformed: a stamp from the far past or future would corrupt
+  /// a tracker's time order, and a clock that far off is a configuration error.
+  std::int64_t max_time_difference_ns = 0;
+  std::int64_t now_unix_ns = 0;
 };
 
 /// A decoded sample: the message, its stamp (capture time still in UNIX ns) and when the
