@@ -58,7 +58,8 @@ TEST(Fleet, EveryShippedPipelineLoadsAndBuilds) {
   auto registry = std::make_shared<mcdt::PluginRegistry>();
   ASSERT_TRUE(registry->load_directory(MCDT_PLUGIN_DIR).ok());
   for (const char* file : {"demo.yaml", "two_drones_moving.yaml", "two_drones_stationary.yaml",
-                           "two_drones_moving_hog.yaml", "two_drones_moving_hog_video.yaml"}) {
+                           "two_drones_moving_hog.yaml", "two_drones_moving_hog_video.yaml",
+                           "two_drones_moving_nanodet.yaml"}) {  // nodes open at run, not here: no model needed
     mcdt::Diagnostics diags;
     auto spec = mcdt::load_config_file(kPipelines + file, *registry, diags);
     ASSERT_TRUE(spec.ok()) << file << ": " << diags.str();
