@@ -1,0 +1,5 @@
+add_library(mcdt_formation_mpc_nodes STATIC formation_mpc_node.cpp formation_mpc_reference.cpp)
+target_link_libraries(mcdt_formation_mpc_nodes PUBLIC mcdt::sdk)
+target_include_directories(mcdt_formation_mpc_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(mcdt_formation_mpc_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mcdt_add_plugin(mcdt_formation_mpc SOURCES plugin.cpp LIBRARIES mcdt_formation_mpc_nodes)

@@ -1,0 +1,205 @@
+#include "formation_mpc_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <mcdt/log.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+
+namespace mcdt::control {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Vector3d vec3(const Params& p, const char* name) {
+  const auto& v = p.get<std::vector<double>>(name);
+  return {v[0], v[1], v[2]};
+}
+
+/// The previous plan shifted by one step (its last input repeated): the warm start.
+Eigen::VectorXd shifted(const Eigen::VectorXd& a) {
+  if (a.size() < 2) return a;
+  Eigen::VectorXd out(a.size());
+  out.head(a.size() - 1) = a.tail(a.size() - 1);
+  out[a.size() - 1] = a[a.size() - 1];
+  return out;
+}
+
+}  // namespace
+
+NodeDescriptor FormationMpcNode::describe() {
+  return NodeDescriptor("formation_mpc", NodeKind::kController,
+                        "MPC formation: distance, altitude, heading to the person; teammate repulsion; bearing spread.")
+      .input<Track>("track", "fused person estimate")
+      .input<PoseWithCovariance>("pose", "own self-pose")
+      .optional_input<PoseWithCovariance>("teammates", "other robots' self-poses, by stamp.robot_id (use policy: queue)")
+      .output<ControlCommand>("command", "world velocity and yaw rate, stamped with this robot's id")
+      .param(param_double("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
+      .param(param_double("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
+      .param(param_double("dt", 0.1, 0.01, 1.0, "MPC step, s"))
+      .param(param_int("steps", 16, 1, 100, "MPC horizon, steps"))
+      .param(param_list("max_acceleration", {5.0, 5.0, 2.0}, 0.01, 100.0, "acceleration bounds x, y, z, m/s^2 (hard)"))
+      .param(param_list("max_velocity", {3.0, 3.0, 2.0}, 0.01, 30.0, "velocity limits x, y, z, m/s (soft over the horizon, hard on the command)"))
+      .param(param_double("position_weight", 1.0, 0.0, 1e4, "MPC weight of the position error, 1/m^2"))
+      .param(param_double("velocity_weight", 0.3, 0.0, 1e4, "MPC weight of the velocity error, s^2/m^2"))
+      .param(param_double("acceleration_weight", 0.02, 1e-6, 1e4, "MPC weight of the acceleration, s^4/m^2"))
+      .param(param_double("velocity_limit_weight", 1000.0, 0.0, 1e8, "MPC penalty weight of the soft velocity limits"))
+      .param(param_double("yaw_gain", 1.5, 0.0, 20.0, "yaw error -> yaw rate, 1/s"))
+      .param(param_double("max_yaw_rate", 1.0, 0.0, 10.0, "yaw-rate limit, rad/s"))
+      .param(param_double("max_follow_std", 2.0, 0.0, 1e3, "follow only while the horizontal position stddev is below, m"))
+      .param(param_double("max_track_age", 5.0, 0.0, 600.0, "follow only while the track's last update is this recent, s"))
+      .param(param_double("avoid_radius", 4.0, 0.0, 100.0, "teammates closer than this repel, m"))
+      .param(param_double("avoid_gain", 1.0, 0.0, 100.0, "repulsion per metre of intrusion, m/s per m"))
+      .param(param_double("avoid_max", 1.5, 0.0, 30.0, "repulsion limit, m/s"))
+      .param(param_double("separation_deg", 0.0, 0.0, 180.0, "target bearing separation of teammates, deg (0: 360/N)"))
+      .param(param_double("max_separation_deg", 90.0, 1.0, 180.0, "cap of the separation, deg (90: best for two-view triangulation)"))
+      .param(param_double("spread_gain", 0.5, 0.0, 10.0, "bearing correction -> bearing rate, 1/s (0: no spread)"))
+      .param(param_double("max_spread_speed", 1.5, 0.0, 30.0, "tangential speed limit of the spread, m/s"))
+      .param(param_double("teammate_timeout", 1.0, 0.01, 600.0, "forget a teammate's pose this old, s"));
+}
+
+Status FormationMpcNode::open(const Params& p, const NodeContext& context) {
+  DoubleIntegratorMpcParams mp;
+  mp.dt = p.get<double>("dt");
+  mp.steps = static_cast<int>(p.get<std::int64_t>("steps"));
+  mp.position_weight = p.get<double>("position_weight");
+  mp.velocity_weight = p.get<double>("velocity_weight");
+  mp.acceleration_weight = p.get<double>("acceleration_weight");
+  mp.velocity_limit_weight = p.get<double>("velocity_limit_weight");
+  auto mpc = DoubleIntegratorMpc::create(mp);
+  if (!mpc) return mpc.status().with_context("formation_mpc parameters");
+  mpc_ = std::move(*mpc);
+  goal_.distance = p.get<double>("distance");
+  goal_.altitude = p.get<double>("altitude");
+  goal_.separation = p.get<double>("separation_deg") * kDeg;
+  goal_.max_separation = p.get<double>("max_separation_deg") * kDeg;
+  if (goal_.separation > goal_.max_separation)
+    return InvalidArgument("separation_deg " + std::to_string(p.get<double>("separation_deg")) +
+                           " exceeds max_separation_deg " + std::to_string(p.get<double>("max_separation_deg")));
+  goal_.spread_gain = p.get<double>("spread_gain");
+  goal_.max_spread_speed = p.get<double>("max_spread_speed");
+  repulsion_ = {p.get<double>("avoid_radius"), p.get<double>("avoid_gain"), p.get<double>("avoid_max")};
+  max_acceleration_ = vec3(p, "max_acceleration");
+  max_velocity_ = vec3(p, "max_velocity");
+  yaw_gain_ = p.get<double>("yaw_gain");
+  max_yaw_rate_ = p.get<double>("max_yaw_rate");
+  max_follow_std_ = p.get<double>("max_follow_std");
+  max_track_age_ = from_seconds(p.get<double>("max_track_age"));
+  teammate_timeout_ = from_seconds(p.get<double>("teammate_timeout"));
+  robot_id_ = context.robot_id;
+  node_name_ = context.node_name;
+  return OkStatus();
+}
+
+void FormationMpcNode::remember_teammate(const Packet& packet) {
+  const auto* mate = packet.get<PoseWithCovariance>();
+  if (!mate) return;
+  if (packet.stamp().robot_id == robot_id_ || !mate->pose.position.allFinite()) {
+    ++counters_.rejected_teammate_poses;
+    return;
+  }
+  Teammate& t = teammates_[packet.stamp().robot_id];
+  if (packet.stamp().capture_time >= t.stamp) t = {mate->pose.position, packet.stamp().capture_time};
+}
+
+std::vector<Eigen::Vector3d> FormationMpcNode::fresh_teammates(TimeNs now) {
+  std::vector<Eigen::Vector3d> out;
+  for (auto it = teammates_.begin(); it != teammates_.end();) {
+    if (now - it->second.stamp > teammate_timeout_) {
+      ++counters_.stale_teammates;
+      it = teammates_.erase(it);
+    } else {
+      out.push_back(it->second.position);
+      ++it;
+    }
+  }
+  return out;
+}
+
+bool FormationMpcNode::trusted(const Track& track, TimeNs now) {
+  if (!track.state.allFinite() || !track.covariance.allFinite()) return ++counters_.non_finite_tracks, false;
+  if (!track.initialized) return ++counters_.uninitialized_tracks, false;
+  const double horizontal_var = track.covariance(0, 0) + track.covariance(1, 1);
+  if (!(horizontal_var >= 0.0) || std::sqrt(horizontal_var) >= max_follow_std_)
+    return ++counters_.uncertain_tracks, false;
+  if (now - track.last_update > max_track_age_) return ++counters_.stale_tracks, false;
+  return true;
+}
+
+Eigen::Vector3d FormationMpcNode::plan_velocity(const Eigen::Vector3d& self, const HorizonReference& ref) {
+  Eigen::Vector3d velocity;
+  for (int axis = 0; axis < 3; ++axis) {
+    auto plan = mpc_->plan({self[axis], last_command_[axis]}, ref.position.row(axis).transpose(),
+                           ref.velocity.row(axis).transpose(), {max_acceleration_[axis], max_velocity_[axis]},
+                           shifted(warm_[axis]));
+    if (!plan) {
+      // Only non-finite numbers reach here (bounds and sizes are checked at open): hover.
+      if (++counters_.solver_failures == 1)
+        log(LogLevel::kWarning, node_name_ + ": MPC refused the problem, hovering: " + plan.status().message());
+      warm_ = {};
+      return Eigen::Vector3d::Zero();
+    }
+    velocity[axis] = plan->velocity[0];
+    warm_[axis] = plan->acceleration;
+  }
+  return velocity;
+}
+
+Status FormationMpcNode::process(ProcessContext& ctx) {
+  if (const Packet mate = ctx.input("teammates")) remember_teammate(mate);
+  const Track* track = ctx.get<Track>("track");
+  const PoseWithCovariance* pose = ctx.get<PoseWithCovariance>("pose");
+  if (!track || !pose) return ctx.did_not_run("waiting for track and pose");
+  const Stamp out_stamp{ctx.stamp().capture_time, ctx.stamp().sequence, robot_id_};
+  const TimeNs now = ctx.now();
+  ControlCommand cmd;
+  if (!pose->pose.position.allFinite() || !std::isfinite(pose->pose.rpy.z())) {
+    // Without a position there is nothing to hold: hover, and start the model afresh.
+    if (++counters_.non_finite_poses == 1) log(LogLevel::kWarning, node_name_ + ": non-finite own pose, hovering");
+    last_command_.setZero();
+    warm_ = {};
+    ctx.emit("command", cmd, out_stamp);
+    return OkStatus();
+  }
+  const Eigen::Vector3d self = pose->pose.position;
+  const std::vector<Eigen::Vector3d> mates = fresh_teammates(now);
+  const int steps = mpc_->params().steps;
+  HorizonReference ref;
+  if (trusted(*track, now)) {
+    ++counters_.followed;
+    hold_.reset();
+    PersonPrediction person;
+    const double age = seconds(now - track->time);
+    person.velocity = track->state.tail<3>();
+    person.position = track->state.head<3>() + std::max(0.0, age) * person.velocity;
+    const bool tie_positive = std::all_of(teammates_.begin(), teammates_.end(),
+                                          [&](const auto& m) { return robot_id_ < m.first; });
+    ref = follow_reference(goal_, person, self, mates, tie_positive, steps, mpc_->params().dt);
+    cmd.yaw_rate = yaw_rate_toward(person, self, last_command_, pose->pose.rpy.z(), yaw_gain_, max_yaw_rate_);
+  } else {
+    ++counters_.held;
+    if (!hold_) hold_ = self;
+    ref = hold_reference(*hold_, steps);
+  }
+  const Eigen::Vector3d velocity = plan_velocity(self, ref) + teammate_repulsion(self, mates, repulsion_);
+  cmd.velocity = velocity.cwiseMax(-max_velocity_).cwiseMin(max_velocity_);
+  last_command_ = cmd.velocity;
+  ctx.emit("command", cmd, out_stamp);
+  return OkStatus();
+}
+
+void FormationMpcNode::close() {
+  const FormationMpcCounters& c = counters_;
+  logf(LogLevel::kInfo,
+       "%s: followed %llu, held %llu (uninitialized %llu, uncertain %llu, stale %llu, non-finite %llu tracks); "
+       "non-finite poses %llu, rejected teammate poses %llu, stale teammates %llu, solver failures %llu",
+       node_name_.c_str(), (unsigned long long)c.followed, (unsigned long long)c.held,
+       (unsigned long long)c.uninitialized_tracks, (unsigned long long)c.uncertain_tracks,
+       (unsigned long long)c.stale_tracks, (unsigned long long)c.non_finite_tracks,
+       (unsigned long long)c.non_finite_poses, (unsigned long long)c.rejected_teammate_poses,
+       (unsigned long long)c.stale_teammates, (unsigned long long)c.solver_failures);
+}
+
+}  // namespace mcdt::control
