@@ -34,7 +34,9 @@ struct Config {
   double duration = 30.0;                  ///< s
   std::vector<geometry::Pose> starts;      ///< empty: the sim's default circle (8 m, 90 deg apart)
   std::map<std::string, ParamValue> params;  ///< formation_mpc parameters
-  sim::FlightParams flight;
+  /// The plant: sim_world's velocity loop (tau 0.5 s, 3 m/s) plus acceleration limits
+  /// below the MPC's bounds (5/5/2): neither the lag nor these are in the MPC's model.
+  sim::FlightParams flight{0.5, 3.0, 1.0, Eigen::Vector3d(4.0, 4.0, 1.5)};
   double track_position_std = 0.15;        ///< m per axis: the fused estimate's error
   double track_velocity_std = 0.2;         ///< m/s per axis
   double control_period = 0.125;           ///< s: the track's rate (two drones' detections, ~8 Hz)

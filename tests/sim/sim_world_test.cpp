@@ -129,6 +129,24 @@ TEST(SimWorld, CommandsMoveTheRobotWithTheFirstOrderLag) {
   EXPECT_NEAR(x1.y() - x0.y(), 0.0, 1e-12);
 }
 
+TEST(SimWorld, AccelerationLimitBindsBeforeTheLag) {
+  // 1 m/s^2 in x, none in y: a 3 m/s step is ramped at 1 m/s^2 (the lag alone would give
+  // 6 m/s^2 at first), so after 1 s x has moved 1/2 a t^2 = 0.5 m (Euler: 0.5125 m).
+  auto r = open_world({{"robot_ids", std::vector<double>{1}}, {"max_acceleration", std::vector<double>{1.0, 0.0, 0.0}}});
+  tick(r, 0.0);
+  const auto x0 = r.outputs("truth").back().get<mcdt::GroundTruth>()->robots[0].true_pose.position;
+  mcdt::ControlCommand cmd;
+  cmd.velocity = {3.0, 1.0, 0.0};
+  r.set_trigger("commands");
+  r.set_input("commands", cmd, mcdt::Stamp{0, 0, 1});
+  ASSERT_TRUE(r.process().ok());
+  for (int k = 1; k <= 40; ++k) tick(r, 0.025 * k);
+  const auto x1 = r.outputs("truth").back().get<mcdt::GroundTruth>()->robots[0].true_pose.position;
+  EXPECT_NEAR(x1.x() - x0.x(), 0.5125, 1e-9);
+  // y is unlimited: the first-order lag, 1 - tau (1 - e^{-2}) = 0.568 m (Euler: a few mm off).
+  EXPECT_NEAR(x1.y() - x0.y(), 1.0 - 0.5 * (1 - std::exp(-2.0)), 0.02);
+}
+
 TEST(SimWorld, ReportedPoseErrorMatchesBiasPlusReportedNoise) {
   auto r = open_world({{"robot_ids", std::vector<double>{1}}, {"bias_walk_variance", std::vector<double>{0, 0, 0}}});
   const int n = 4000;

@@ -25,7 +25,11 @@ void SimulatedRobot::step(double dt, std::mt19937_64& bias_rng) {
   const double a = 1.0 - std::exp(-dt / flight_.velocity_time_constant);
   Eigen::Vector3d target = cmd_.velocity.cwiseMax(-flight_.max_speed).cwiseMin(flight_.max_speed);
   if (!target.allFinite()) target.setZero();
-  velocity_ += a * (target - velocity_);
+  Eigen::Vector3d change = a * (target - velocity_);
+  for (int i = 0; i < 3; ++i)
+    if (flight_.max_acceleration[i] > 0.0)
+      change[i] = std::clamp(change[i], -flight_.max_acceleration[i] * dt, flight_.max_acceleration[i] * dt);
+  velocity_ += change;
   pose_.position += velocity_ * dt;
   double yaw_rate = std::isfinite(cmd_.yaw_rate) ? cmd_.yaw_rate : 0.0;
   yaw_rate = std::clamp(yaw_rate, -flight_.max_yaw_rate, flight_.max_yaw_rate);

@@ -1,5 +1,6 @@
 #pragma once
-// A simulated drone: a first-order velocity response to the controller's command, and the
+// A simulated drone: a first-order velocity response to the controller's command (with
+// optional acceleration limits), and the
 // self-localisation error it reports (a time-varying position bias plus white noise drawn
 // from the covariance it reports).
 
@@ -16,6 +17,9 @@ struct FlightParams {
   double velocity_time_constant = 0.5;  ///< s, first-order lag of the velocity loop
   double max_speed = 3.0;               ///< m/s, horizontal and vertical each
   double max_yaw_rate = 1.0;            ///< rad/s
+  /// m/s^2 per axis; 0: unlimited (the default, a pure first-order lag). A plant the
+  /// formation MPC does not model: its own bounds are higher, its model has no lag.
+  Eigen::Vector3d max_acceleration = Eigen::Vector3d::Zero();
 };
 
 struct SelfPoseErrorParams {

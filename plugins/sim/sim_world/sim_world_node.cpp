@@ -57,6 +57,7 @@ NodeDescriptor SimWorldNode::describe() {
       .param(param_double("velocity_time_constant", 0.5, 0.01, 10.0, "flight: velocity loop lag, s"))
       .param(param_double("max_speed", 3.0, 0.1, 30.0, "flight: speed limit per axis, m/s"))
       .param(param_double("max_yaw_rate", 1.0, 0.01, 10.0, "flight: yaw-rate limit, rad/s"))
+      .param(param_list("max_acceleration", {0.0, 0.0, 0.0}, 0.0, 100.0, "flight: acceleration limit x, y, z, m/s^2 (0: none)"))
       .param(param_list("bias_initial_variance", {0.5, 0.5, 1.0}, 0.0, 100.0, "initial self-position bias variance, m^2"))
       .param(param_list("bias_walk_variance", {0.002, 0.002, 0.002}, 0.0, 10.0, "bias random walk, m^2/s"))
       .param(param_list("position_variance", {0.06, 0.06, 0.01}, 0.0, 100.0, "self-position noise, reported and drawn, m^2"))
@@ -99,7 +100,8 @@ Status SimWorldNode::open(const Params& p, const NodeContext& context) {
   MCDT_RETURN_IF_ERROR(intrinsics_.validate().with_context("camera"));
   mount_ = geometry::CameraMount::pitched_down(p.get<double>("mount_pitch_deg") * M_PI / 180.0, vec3(p, "mount_offset"));
 
-  FlightParams flight{p.get<double>("velocity_time_constant"), p.get<double>("max_speed"), p.get<double>("max_yaw_rate")};
+  FlightParams flight{p.get<double>("velocity_time_constant"), p.get<double>("max_speed"), p.get<double>("max_yaw_rate"),
+                      vec3(p, "max_acceleration")};
   SelfPoseErrorParams error{vec3(p, "bias_initial_variance"), vec3(p, "bias_walk_variance"),
                             vec3(p, "position_variance"), vec3(p, "attitude_variance")};
   const auto& ids = p.get<std::vector<double>>("robot_ids");
