@@ -6,6 +6,7 @@ pkgs=(
   libopencv-dev libeigen3-dev libyaml-cpp-dev
   libboost-dev libboost-filesystem-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libnlopt-dev
   libcli11-dev libspdlog-dev libfmt-dev
   python3-onnx python3-numpy opencv-doc
 )

@@ -84,7 +84,10 @@ TEST(BoxQp, SatisfiesKktOnRandomProblemsFromInfeasibleStarts) {
     const BoxQp qp = random_problem(rng, n, false);
     // Start far outside the box: the solver must project it first.
     const Eigen::VectorXd start = Eigen::VectorXd::Constant(n, seed % 2 ? 1e3 : -1e3);
-    auto sol = solve_box_qp(qp, start);
+    // Every third problem by projected Newton alone (no active-set phase): both paths.
+    mcdt::control::BoxQpOptions options;
+    if (seed % 3 == 0) options.active_set_iterations = 0;
+    auto sol = solve_box_qp(qp, start, options);
     ASSERT_TRUE(sol.ok()) << "seed " << seed << ": " << sol.status().to_string();
     EXPECT_TRUE(sol->converged) << "seed " << seed << " residual " << sol->kkt_residual;
     EXPECT_LE(sol->kkt_residual, kKktTol) << "seed " << seed;
@@ -100,7 +103,9 @@ TEST(BoxQp, SoftRowsMinimiseThePenalisedObjective) {
     std::mt19937_64 rng(1000 + seed);
     const int n = 2 + seed % 20;
     const BoxQp qp = random_problem(rng, n, true);
-    auto sol = solve_box_qp(qp, Eigen::VectorXd::Constant(n, 50.0));
+    mcdt::control::BoxQpOptions options;
+    if (seed % 3 == 0) options.active_set_iterations = 0;
+    auto sol = solve_box_qp(qp, Eigen::VectorXd::Constant(n, 50.0), options);
     ASSERT_TRUE(sol.ok()) << "seed " << seed << ": " << sol.status().to_string();
     EXPECT_LE(sol->kkt_residual, kKktTol) << "seed " << seed;
     expect_kkt(qp, sol->x, seed);

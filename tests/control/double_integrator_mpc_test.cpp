@@ -38,9 +38,17 @@ TEST(DoubleIntegratorMpc, PlanFollowsTheModelAndTheBounds) {
       EXPECT_NEAR(plan->velocity[k], v, 1e-9);
     }
     // Soft limit: once the bound can have been reached (|v0| - 3 over 5 m/s^2), the
-    // velocity stays within it up to the penalty's slack (weight 1000: centimetres per second).
+    // velocity stays within it up to the penalty's slack: a tenth of a m/s at the default
+    // weight 1000, a thousandth at 1e6 (the slack shrinks as 1/weight).
     const int reachable = static_cast<int>(std::ceil(std::max(0.0, std::abs(s.velocity) - 3.0) / (5.0 * dt)));
-    for (int k = reachable; k < n; ++k) EXPECT_LE(std::abs(plan->velocity[k]), 3.05) << "seed " << seed << " k " << k;
+    auto stiff_params = mpc.params();
+    stiff_params.velocity_limit_weight = 1e6;
+    auto stiff = DoubleIntegratorMpc::create(stiff_params)->plan(s, r, Eigen::VectorXd::Zero(n), AxisLimits{5.0, 3.0});
+    ASSERT_TRUE(stiff.ok());
+    for (int k = reachable; k < n; ++k) {
+      EXPECT_LE(std::abs(plan->velocity[k]), 3.1) << "seed " << seed << " k " << k;
+      EXPECT_LE(std::abs(stiff->velocity[k]), 3.001) << "seed " << seed << " k " << k;
+    }
   }
 }
 

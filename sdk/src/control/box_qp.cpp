@@ -41,23 +41,16 @@ Eigen::VectorXd soft_violation(const SoftLinearConstraints& s, const Eigen::Vect
 
 Eigen::VectorXd clamp(const Eigen::VectorXd& x, const BoxQp& qp) { return x.cwiseMax(qp.lb).cwiseMin(qp.ub); }
 
-/// The generalized Hessian at x: H plus w c_i c_i' for the soft rows outside their interval.
-Eigen::MatrixXd generalized_hessian(const BoxQp& qp, const Eigen::VectorXd& violation) {
-  Eigen::MatrixXd hess = qp.H;
-  for (Eigen::Index i = 0; i < violation.size(); ++i)
-    if (violation[i] != 0.0) hess.noalias() += qp.soft.weight * qp.soft.C.row(i).transpose() * qp.soft.C.row(i);
-  return hess;
-}
-
-/// Projected Newton direction: Newton on the free components, scaled gradient on the
-/// components held at a bound that the gradient pushes outward (the binding set).
+/// Projected Newton direction of a problem without soft rows: Newton on the free
+/// components, scaled gradient on the components held at a bound that the gradient
+/// pushes outward (the binding set).
 Result<Eigen::VectorXd> newton_direction(const BoxQp& qp, const Eigen::VectorXd& x, const Eigen::VectorXd& grad,
                                          double eps) {
   const Eigen::Index n = x.size();
   Eigen::VectorXi free_idx(n);
   Eigen::Index nf = 0;
   Eigen::VectorXd dir = Eigen::VectorXd::Zero(n);
-  const Eigen::MatrixXd hess = generalized_hessian(qp, soft_violation(qp.soft, x));
+  const Eigen::MatrixXd& hess = qp.H;
   for (Eigen::Index i = 0; i < n; ++i) {
     const bool binding = (x[i] <= qp.lb[i] + eps && grad[i] > 0) || (x[i] >= qp.ub[i] - eps && grad[i] < 0);
     if (binding)
@@ -121,22 +114,86 @@ double box_qp_kkt_residual(const BoxQp& qp, const Eigen::VectorXd& x) {
   return (x - clamp(x - box_qp_gradient(qp, x), qp)).lpNorm<Eigen::Infinity>();
 }
 
-Result<BoxQpSolution> solve_box_qp(const BoxQp& qp, const Eigen::VectorXd& x0, const BoxQpOptions& options) {
-  MCDT_RETURN_IF_ERROR(validate_box_qp(qp));
-  const Eigen::Index n = qp.g.size();
-  if (x0.size() != 0 && x0.size() != n)
-    return InvalidArgument("start has " + std::to_string(x0.size()) + " entries, expected " + std::to_string(n));
+namespace {
+
+/// The soft rows as slack variables: dist(Cx, [lo, hi])^2 = min over s in [lo, hi] of
+/// |Cx - s|^2, so the problem is the pure box QP in (x, s) with the Hessian
+/// [H + w C'C, -w C'; -w C, w I] (positive definite when H is and w > 0). The generalized
+/// Newton method on the kinked objective itself converges slowly (each step sees only
+/// the rows violated where it starts); on the lifted QP projected Newton ends finitely.
+BoxQp lift_soft_rows(const BoxQp& qp) {
+  const Eigen::Index n = qp.g.size(), m = qp.soft.C.rows();
+  const double w = qp.soft.weight;
+  BoxQp out;
+  out.H.resize(n + m, n + m);
+  out.H.topLeftCorner(n, n) = qp.H + w * qp.soft.C.transpose() * qp.soft.C;
+  out.H.topRightCorner(n, m) = -w * qp.soft.C.transpose();
+  out.H.bottomLeftCorner(m, n) = -w * qp.soft.C;
+  out.H.bottomRightCorner(m, m) = w * Eigen::MatrixXd::Identity(m, m);
+  out.g.resize(n + m);
+  out.g << qp.g, Eigen::VectorXd::Zero(m);
+  out.lb.resize(n + m);
+  out.lb << qp.lb, qp.soft.lower;
+  out.ub.resize(n + m);
+  out.ub << qp.ub, qp.soft.upper;
+  return out;
+}
+
+/// Primal-dual active set (M. Hintermueller, K. Ito, K. Kunisch, "The primal-dual active
+/// set strategy as a semismooth Newton method", SIAM J. Optim. 13(3), 2002): guess the
+/// active bounds from x - grad / diag(H), solve for the free entries with the others at their
+/// bounds, repeat until the guess repeats, which is then the exact KKT point. Usually a
+/// handful of steps on MPC problems, but it can cycle on general H: `x` is then left at
+/// the last (clamped) iterate and false returned, for projected Newton to finish.
+Result<bool> primal_dual_active_set(const BoxQp& qp, Eigen::VectorXd& x, int max_iterations, int& iterations) {
+  const Eigen::Index n = x.size();
+  Eigen::VectorXi state = Eigen::VectorXi::Constant(n, 2), previous;  // -1 lower, +1 upper, 0 free
+  for (int it = 0; it < max_iterations; ++it, ++iterations) {
+    // x - D^-1 grad, D = diag(H): the test is scale-free (any positive scaling is exact).
+    const Eigen::VectorXd trial = x - (qp.H * x + qp.g).cwiseQuotient(qp.H.diagonal());
+    previous = state;
+    for (Eigen::Index i = 0; i < n; ++i) state[i] = trial[i] < qp.lb[i] ? -1 : trial[i] > qp.ub[i] ? 1 : 0;
+    if (state == previous) return true;
+    Eigen::VectorXi free_idx(n);
+    Eigen::Index nf = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (state[i] == 0) free_idx[nf++] = i;
+      else x[i] = state[i] < 0 ? qp.lb[i] : qp.ub[i];
+    }
+    if (nf == 0) continue;
+    Eigen::MatrixXd hf(nf, nf);
+    Eigen::VectorXd rhs(nf);
+    for (Eigen::Index a = 0; a < nf; ++a) {
+      rhs[a] = -qp.g[free_idx[a]];
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (state[i] != 0) rhs[a] -= qp.H(free_idx[a], i) * x[i];
+      for (Eigen::Index b = 0; b < nf; ++b) hf(a, b) = qp.H(free_idx[a], free_idx[b]);
+    }
+    Eigen::LLT<Eigen::MatrixXd> llt(hf);
+    if (llt.info() != Eigen::Success) return InvalidArgument("H is not positive definite");
+    const Eigen::VectorXd xf = llt.solve(rhs);
+    for (Eigen::Index a = 0; a < nf; ++a) x[free_idx[a]] = xf[a];
+  }
+  x = clamp(x, qp);
+  return false;
+}
+
+/// The active-set phase, then (if it cycled) projected Newton with an Armijo search along
+/// the projection arc x(a) = clamp(x + a d) (the step taken, not the direction, measures
+/// the decrease: Bertsekas 1982, Eq. 31), which converges from any start.
+Result<BoxQpSolution> projected_newton(const BoxQp& qp, Eigen::VectorXd x, const BoxQpOptions& options) {
   BoxQpSolution sol;
-  sol.x = clamp(x0.size() == n && x0.allFinite() ? x0 : Eigen::VectorXd::Zero(n), qp);
+  sol.x = clamp(x, qp);
+  auto exact = primal_dual_active_set(qp, sol.x, options.active_set_iterations, sol.iterations);
+  if (!exact) return exact.status();
+  if (*exact) return sol;
   constexpr double kArmijo = 1e-4;
-  for (sol.iterations = 0; sol.iterations < options.max_iterations; ++sol.iterations) {
-    const Eigen::VectorXd grad = box_qp_gradient(qp, sol.x);
-    sol.kkt_residual = (sol.x - clamp(sol.x - grad, qp)).lpNorm<Eigen::Infinity>();
-    if (sol.kkt_residual <= options.tolerance) break;
-    auto dir = newton_direction(qp, sol.x, grad, std::min(1e-3, sol.kkt_residual));
+  for (; sol.iterations < options.max_iterations; ++sol.iterations) {
+    const Eigen::VectorXd grad = qp.H * sol.x + qp.g;
+    const double residual = (sol.x - clamp(sol.x - grad, qp)).lpNorm<Eigen::Infinity>();
+    if (residual <= options.tolerance) break;
+    auto dir = newton_direction(qp, sol.x, grad, std::min(1e-3, residual));
     if (!dir) return dir.status();
-    // Armijo along the projection arc x(a) = clamp(x + a d): the step taken, not the
-    // direction, measures the decrease (Bertsekas 1982, Eq. 31 in this simple form).
     const double f0 = box_qp_objective(qp, sol.x);
     double step = 1.0;
     Eigen::VectorXd trial = clamp(sol.x + *dir, qp);
@@ -147,9 +204,34 @@ Result<BoxQpSolution> solve_box_qp(const BoxQp& qp, const Eigen::VectorXd& x0, c
     if ((trial - sol.x).lpNorm<Eigen::Infinity>() == 0.0) break;  // no progress left in floating point
     sol.x = trial;
   }
-  sol.kkt_residual = box_qp_kkt_residual(qp, sol.x);
-  sol.objective = box_qp_objective(qp, sol.x);
-  sol.converged = sol.kkt_residual <= options.tolerance;
+  return sol;
+}
+
+}  // namespace
+
+Result<BoxQpSolution> solve_box_qp(const BoxQp& qp, const Eigen::VectorXd& x0, const BoxQpOptions& options) {
+  MCDT_RETURN_IF_ERROR(validate_box_qp(qp));
+  const Eigen::Index n = qp.g.size();
+  if (x0.size() != 0 && x0.size() != n)
+    return InvalidArgument("start has " + std::to_string(x0.size()) + " entries, expected " + std::to_string(n));
+  const Eigen::VectorXd start = x0.size() == n && x0.allFinite() ? x0 : Eigen::VectorXd::Zero(n);
+  Result<BoxQpSolution> sol = OkStatus();
+  if (qp.soft.C.rows() == 0 || qp.soft.weight == 0.0) {
+    BoxQp pure = qp;
+    pure.soft = {};
+    sol = projected_newton(pure, start, options);
+  } else {
+    // Start the slacks at their best values for the start: the projection of C x.
+    const Eigen::VectorXd x = clamp(start, qp);
+    Eigen::VectorXd lifted_start(n + qp.soft.C.rows());
+    lifted_start << x, (qp.soft.C * x).cwiseMax(qp.soft.lower).cwiseMin(qp.soft.upper);
+    sol = projected_newton(lift_soft_rows(qp), lifted_start, options);
+    if (sol) sol->x = Eigen::VectorXd(sol->x.head(n));
+  }
+  if (!sol) return sol.status();
+  sol->kkt_residual = box_qp_kkt_residual(qp, sol->x);
+  sol->objective = box_qp_objective(qp, sol->x);
+  sol->converged = sol->kkt_residual <= options.tolerance;
   return sol;
 }
 

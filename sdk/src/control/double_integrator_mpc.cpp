@@ -3,7 +3,6 @@
 #include <cmath>
 #include <string>
 
-#include "mcdt/control/box_qp.hpp"
 
 namespace mcdt::control {
 
@@ -34,8 +33,8 @@ Result<DoubleIntegratorMpc> DoubleIntegratorMpc::create(const DoubleIntegratorMp
   return mpc;
 }
 
-Result<AxisPlan> DoubleIntegratorMpc::plan(const AxisState& s, const Eigen::VectorXd& r, const Eigen::VectorXd& w,
-                                           const AxisLimits& limits, const Eigen::VectorXd& warm) const {
+Result<BoxQp> DoubleIntegratorMpc::problem(const AxisState& s, const Eigen::VectorXd& r, const Eigen::VectorXd& w,
+                                           const AxisLimits& limits) const {
   const int n = params_.steps;
   if (r.size() != n || w.size() != n)
     return InvalidArgument("mpc references need " + std::to_string(n) + " steps, got " + std::to_string(r.size()) +
@@ -45,27 +44,37 @@ Result<AxisPlan> DoubleIntegratorMpc::plan(const AxisState& s, const Eigen::Vect
   if (!(limits.max_acceleration > 0.0) || !(limits.max_velocity > 0.0))
     return InvalidArgument("mpc limits must be > 0 (max_acceleration " + std::to_string(limits.max_acceleration) +
                            ", max_velocity " + std::to_string(limits.max_velocity) + ")");
-  const Eigen::VectorXd steps = Eigen::VectorXd::LinSpaced(n, 1.0, n);
-  const Eigen::VectorXd free_position = Eigen::VectorXd::Constant(n, s.position) + params_.dt * s.velocity * steps;
-  const Eigen::VectorXd free_velocity = Eigen::VectorXd::Constant(n, s.velocity);
   BoxQp qp;
   qp.H = hessian_;
-  qp.g = params_.position_weight * position_map_.transpose() * (free_position - r) +
-         params_.velocity_weight * velocity_map_.transpose() * (free_velocity - w);
+  qp.g = params_.position_weight * position_map_.transpose() * (free_position(s) - r) +
+         params_.velocity_weight * velocity_map_.transpose() * (Eigen::VectorXd::Constant(n, s.velocity) - w);
   qp.lb = Eigen::VectorXd::Constant(n, -limits.max_acceleration);
   qp.ub = Eigen::VectorXd::Constant(n, limits.max_acceleration);
   qp.soft.C = velocity_map_;
   qp.soft.lower = Eigen::VectorXd::Constant(n, -limits.max_velocity - s.velocity);
   qp.soft.upper = Eigen::VectorXd::Constant(n, limits.max_velocity - s.velocity);
   qp.soft.weight = params_.velocity_limit_weight;
+  return qp;
+}
+
+Eigen::VectorXd DoubleIntegratorMpc::free_position(const AxisState& s) const {
+  const int n = params_.steps;
+  return Eigen::VectorXd::Constant(n, s.position) + params_.dt * s.velocity * Eigen::VectorXd::LinSpaced(n, 1.0, n);
+}
+
+Result<AxisPlan> DoubleIntegratorMpc::plan(const AxisState& s, const Eigen::VectorXd& r, const Eigen::VectorXd& w,
+                                           const AxisLimits& limits, const Eigen::VectorXd& warm) const {
+  auto qp = problem(s, r, w, limits);
+  if (!qp) return qp.status();
+  const int n = params_.steps;
   BoxQpOptions options;
   options.tolerance = 1e-9;
-  auto sol = solve_box_qp(qp, warm.size() == n ? warm : Eigen::VectorXd(), options);
+  auto sol = solve_box_qp(*qp, warm.size() == n ? warm : Eigen::VectorXd(), options);
   if (!sol) return sol.status();
   AxisPlan plan;
   plan.acceleration = sol->x;
-  plan.position = free_position + position_map_ * sol->x;
-  plan.velocity = free_velocity + velocity_map_ * sol->x;
+  plan.position = free_position(s) + position_map_ * sol->x;
+  plan.velocity = Eigen::VectorXd::Constant(n, s.velocity) + velocity_map_ * sol->x;
   plan.iterations = sol->iterations;
   return plan;
 }

@@ -11,11 +11,13 @@
 /// problem infeasible (a robot already faster than the limit cannot get under it in one
 /// step); with hard input bounds alone the problem is always feasible when lb <= ub.
 ///
-/// Method: projected Newton (D. P. Bertsekas, "Projected Newton methods for optimization
+/// Method: a primal-dual active-set phase (exact in a few steps on MPC problems), and
+/// where it cycles, projected Newton (D. P. Bertsekas, "Projected Newton methods for optimization
 /// problems with simple constraints", SIAM J. Control Optim. 20(2), 1982) with an Armijo
-/// search along the projection arc. The objective is piecewise quadratic and C^1; its
-/// generalized Hessian adds w c_i c_i' for the rows outside their interval. On a pure QP
-/// the method ends in finitely many steps once the active set is found.
+/// search along the projection arc. The soft rows enter as slack variables s in
+/// [lo, hi] (dist(c'x, [lo, hi])^2 = min_s (c'x - s)^2), which makes the whole problem a
+/// pure box QP in (x, s); on it the method ends in finitely many steps once the active
+/// set is found.
 ///
 /// \code
 ///   mcdt::control::BoxQp qp;
@@ -46,6 +48,9 @@ struct BoxQp {
 };
 
 struct BoxQpOptions {
+  /// Primal-dual active-set steps tried first (exact when they settle; 0: skip them).
+  int active_set_iterations = 5;
+  /// Projected Newton steps after them (always converges, more slowly).
   int max_iterations = 100;
   double tolerance = 1e-10;   ///< on kkt_residual (infinity norm of the projected gradient step)
 };

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "mcdt/control/box_qp.hpp"
 #include "mcdt/status.hpp"
 
 namespace mcdt::control {
@@ -65,9 +66,16 @@ class DoubleIntegratorMpc {
                         const Eigen::VectorXd& reference_velocity, const AxisLimits& limits,
                         const Eigen::VectorXd& warm = {}) const;
 
+  /// The condensed QP that plan() solves (for benchmarks and other solvers); the same
+  /// checks as plan().
+  Result<BoxQp> problem(const AxisState& state, const Eigen::VectorXd& reference_position,
+                        const Eigen::VectorXd& reference_velocity, const AxisLimits& limits) const;
+
   const DoubleIntegratorMpcParams& params() const { return params_; }
 
  private:
+  Eigen::VectorXd free_position(const AxisState& state) const;  ///< p_k with a = 0
+
   DoubleIntegratorMpcParams params_;
   Eigen::MatrixXd position_map_;  ///< p = p0 + k dt v0 + position_map_ a
   Eigen::MatrixXd velocity_map_;  ///< v = v0 + velocity_map_ a
