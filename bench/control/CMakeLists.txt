@@ -7,3 +7,6 @@ if(NLopt_FOUND)
   target_link_libraries(mcdt_control_bench PRIVATE NLopt::nlopt)
   target_compile_definitions(mcdt_control_bench PRIVATE MCDT_HAVE_NLOPT=1)
 endif()
+# Not a Google Benchmark: the issue-13 random-walk study over seeds (docs/results.md).
+mcdt_add_benchmark(mcdt_formation_study SOURCES formation_study.cpp)
+target_compile_definitions(mcdt_formation_study PRIVATE MCDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -48,6 +49,7 @@ int run_eval(const EvalArgs& args) {
     }
     spec.duration_s = *args.duration;
   }
+  for (const auto& o : args.overlays) spec.overlays.push_back(std::filesystem::absolute(o).string());
   keep_only(spec.scenarios, args.scenarios);
   keep_only(spec.datasets, args.datasets);
   if (spec.scenarios.empty() || spec.datasets.empty()) {

@@ -15,6 +15,7 @@ struct EvalArgs {
   int jobs = 0;  ///< 0: one per core
   std::vector<std::string> scenarios, datasets;  ///< filters; empty: all
   std::vector<std::string> plugin_paths;
+  std::vector<std::string> overlays;  ///< applied to every run, before the dataset's own
 };
 
 /// Exit codes: 0 all runs succeeded, 1 bad arguments or evaluation file, 2 a run failed.

@@ -6,6 +6,7 @@
 //   mcdt plugins [--plugin-path DIR]...
 //   mcdt inspect TYPE [--plugin-path DIR]...
 //   mcdt eval FILE [--seeds N] [--jobs J] [--out DIR] [--duration S] [--scenario NAME]... [--dataset NAME]...
+//             [--overlay FILE]...
 //
 // Exit codes: 0 success; 1 usage, configuration or lookup error (nothing ran);
 // 2 the run started and failed.
@@ -388,6 +389,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   eval->add_option("--scenario", eval_args.scenarios, "Only this scenario; repeatable")->allow_extra_args(false);
   eval->add_option("--dataset", eval_args.datasets, "Only this dataset; repeatable")->allow_extra_args(false);
+  eval->add_option("--overlay", eval_args.overlays, "Apply this overlay to every run (before the dataset's); repeatable")
+      ->allow_extra_args(false);
   eval->add_option("--plugin-path,-P", eval_args.plugin_paths, "Also load plugins from DIR; repeatable")
       ->allow_extra_args(false);
 

@@ -7,3 +7,9 @@ mcdt_add_gtest(control_formation_mpc_test SOURCES formation_geometry_test.cpp fo
   LIBRARIES mcdt_formation_mpc_nodes)
 mcdt_add_gtest(control_formation_mpc_closed_loop_test SOURCES formation_mpc_closed_loop_test.cpp
   LIBRARIES mcdt_formation_mpc_nodes mcdt_sim_world_nodes)
+# End to end with the built plugins: the fleet with formation_mpc swapped in by an
+# overlay, and `mcdt eval`'s --overlay.
+mcdt_add_gtest(control_formation_mpc_fleet_test SOURCES formation_mpc_fleet_test.cpp)
+add_dependencies(control_formation_mpc_fleet_test mcdt_sim_world mcdt_sim_ssd mcdt_link mcdt_formation
+                 mcdt_formation_mpc mcdt_box_to_world mcdt_ekf_decel mcdt_active_roi mcdt_full_frame mcdt_spbc
+                 mcdt_no_bias)

@@ -151,8 +151,10 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
     out.status = InvalidArgument(diags.str());
     return out;
   }
-  if (!dataset.overlay.empty()) {
-    if (auto st = apply_overlay_file(*spec, dataset.overlay, *registry, diags); !st.ok()) {
+  std::vector<std::string> overlays = eval.overlays;
+  if (!dataset.overlay.empty()) overlays.push_back(dataset.overlay);
+  for (const auto& overlay : overlays) {
+    if (auto st = apply_overlay_file(*spec, overlay, *registry, diags); !st.ok()) {
       out.status = InvalidArgument(diags.str().empty() ? st.message() : diags.str());
       return out;
     }

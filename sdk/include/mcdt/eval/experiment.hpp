@@ -71,6 +71,9 @@ struct EvaluationSpec {
   std::vector<ScenarioSpec> scenarios;
   std::vector<DatasetSpec> datasets;
   std::map<std::string, std::map<std::string, PaperFigures>> paper;  ///< scenario -> dataset -> row
+  /// Absolute paths of overlays applied to every run before the dataset's own (e.g. the
+  /// controller: `mcdt eval ... --overlay pipelines/controllers/formation_mpc.yaml`).
+  std::vector<std::string> overlays;
 };
 
 /// Loads and checks an evaluation file (paths made absolute, relative to it).
