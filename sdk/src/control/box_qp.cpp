@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
@@ -41,34 +42,32 @@ Eigen::VectorXd soft_violation(const SoftLinearConstraints& s, const Eigen::Vect
 
 Eigen::VectorXd clamp(const Eigen::VectorXd& x, const BoxQp& qp) { return x.cwiseMax(qp.lb).cwiseMin(qp.ub); }
 
+/// y_F solving H_FF y_F = rhs_F for the free entries F (Cholesky of that block).
+Result<Eigen::VectorXd> solve_free_block(const Eigen::MatrixXd& H, const std::vector<Eigen::Index>& free,
+                                         const Eigen::VectorXd& rhs) {
+  Eigen::LLT<Eigen::MatrixXd> llt(H(free, free));
+  if (llt.info() != Eigen::Success) return InvalidArgument("H is not positive definite");
+  return Eigen::VectorXd(llt.solve(rhs(free)));
+}
+
 /// Projected Newton direction of a problem without soft rows: Newton on the free
 /// components, scaled gradient on the components held at a bound that the gradient
 /// pushes outward (the binding set).
 Result<Eigen::VectorXd> newton_direction(const BoxQp& qp, const Eigen::VectorXd& x, const Eigen::VectorXd& grad,
                                          double eps) {
-  const Eigen::Index n = x.size();
-  Eigen::VectorXi free_idx(n);
-  Eigen::Index nf = 0;
-  Eigen::VectorXd dir = Eigen::VectorXd::Zero(n);
-  const Eigen::MatrixXd& hess = qp.H;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  Eigen::VectorXd dir(x.size());
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
     const bool binding = (x[i] <= qp.lb[i] + eps && grad[i] > 0) || (x[i] >= qp.ub[i] - eps && grad[i] < 0);
     if (binding)
-      dir[i] = -grad[i] / hess(i, i);
+      dir[i] = -grad[i] / qp.H(i, i);
     else
-      free_idx[nf++] = i;
+      free.push_back(i);
   }
-  if (nf == 0) return dir;
-  Eigen::MatrixXd hf(nf, nf);
-  Eigen::VectorXd gf(nf);
-  for (Eigen::Index a = 0; a < nf; ++a) {
-    gf[a] = grad[free_idx[a]];
-    for (Eigen::Index b = 0; b < nf; ++b) hf(a, b) = hess(free_idx[a], free_idx[b]);
-  }
-  Eigen::LLT<Eigen::MatrixXd> llt(hf);
-  if (llt.info() != Eigen::Success) return InvalidArgument("H is not positive definite");
-  const Eigen::VectorXd df = llt.solve(-gf);
-  for (Eigen::Index a = 0; a < nf; ++a) dir[free_idx[a]] = df[a];
+  if (free.empty()) return dir;
+  auto step = solve_free_block(qp.H, free, -grad);
+  if (!step) return step.status();
+  dir(free) = *step;
   return dir;
 }
 
@@ -154,25 +153,16 @@ Result<bool> primal_dual_active_set(const BoxQp& qp, Eigen::VectorXd& x, int max
     previous = state;
     for (Eigen::Index i = 0; i < n; ++i) state[i] = trial[i] < qp.lb[i] ? -1 : trial[i] > qp.ub[i] ? 1 : 0;
     if (state == previous) return true;
-    Eigen::VectorXi free_idx(n);
-    Eigen::Index nf = 0;
+    std::vector<Eigen::Index> free;
     for (Eigen::Index i = 0; i < n; ++i) {
-      if (state[i] == 0) free_idx[nf++] = i;
+      if (state[i] == 0) free.push_back(i), x[i] = 0.0;
       else x[i] = state[i] < 0 ? qp.lb[i] : qp.ub[i];
     }
-    if (nf == 0) continue;
-    Eigen::MatrixXd hf(nf, nf);
-    Eigen::VectorXd rhs(nf);
-    for (Eigen::Index a = 0; a < nf; ++a) {
-      rhs[a] = -qp.g[free_idx[a]];
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (state[i] != 0) rhs[a] -= qp.H(free_idx[a], i) * x[i];
-      for (Eigen::Index b = 0; b < nf; ++b) hf(a, b) = qp.H(free_idx[a], free_idx[b]);
-    }
-    Eigen::LLT<Eigen::MatrixXd> llt(hf);
-    if (llt.info() != Eigen::Success) return InvalidArgument("H is not positive definite");
-    const Eigen::VectorXd xf = llt.solve(rhs);
-    for (Eigen::Index a = 0; a < nf; ++a) x[free_idx[a]] = xf[a];
+    if (free.empty()) continue;
+    // With x_F = 0, -(g + H x) is -(g_F + H_FA x_A) on F: the free block's right side.
+    auto xf = solve_free_block(qp.H, free, -(qp.g + qp.H * x));
+    if (!xf) return xf.status();
+    x(free) = *xf;
   }
   x = clamp(x, qp);
   return false;
@@ -188,7 +178,7 @@ Result<BoxQpSolution> projected_newton(const BoxQp& qp, Eigen::VectorXd x, const
   if (!exact) return exact.status();
   if (*exact) return sol;
   constexpr double kArmijo = 1e-4;
-  for (; sol.iterations < options.max_iterations; ++sol.iterations) {
+  for (int k = 0; k < options.max_iterations; ++k, ++sol.iterations) {
     const Eigen::VectorXd grad = qp.H * sol.x + qp.g;
     const double residual = (sol.x - clamp(sol.x - grad, qp)).lpNorm<Eigen::Infinity>();
     if (residual <= options.tolerance) break;
