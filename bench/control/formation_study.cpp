@@ -2,7 +2,7 @@
 // a random walk at 1.6 m/s turning every 2 s on average, 120 s, the full pipeline of
 // pipelines/drone.yaml (detector model, EKF, AS-ROI, SPBC) per drone.
 //
-//   build/bin/mcdt_formation_study [seeds=50] [threads=2]
+//   build/bin/mcdt_formation_study [seeds=50] [threads=2] [first_seed=1]
 //
 // Per controller (formation; formation_mpc; formation_mpc without the spread) and seed:
 //   separation: the bearing angle between the drones around the true person (deg), share
@@ -110,6 +110,11 @@ int main(int argc, char** argv) {
   mcdt::set_log_level(mcdt::LogLevel::kWarning);
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 50;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 2;
+  const int first_seed = argc > 3 ? std::atoi(argv[3]) : 1;
+  if (seeds < 1 || threads < 1 || first_seed < 0) {
+    std::fprintf(stderr, "usage: mcdt_formation_study [seeds >= 1] [threads >= 1] [first_seed >= 0]\n");
+    return 1;
+  }
   const Variant variants[] = {{"formation", nullptr, -1},
                               {"formation_mpc", "controllers/formation_mpc.yaml", -1},
                               {"formation_mpc, no spread", "controllers/formation_mpc.yaml", 0.0}};
@@ -123,7 +128,7 @@ int main(int argc, char** argv) {
       pool.emplace_back([&] {
         auto registry = std::make_shared<mcdt::PluginRegistry>();
         if (!registry->load_directory(MCDT_PLUGIN_DIR).ok()) return;
-        for (int s; (s = next++) < seeds;) results[s] = run_seed(v, static_cast<std::uint64_t>(s + 1), registry);
+        for (int s; (s = next++) < seeds;) results[s] = run_seed(v, static_cast<std::uint64_t>(first_seed + s), registry);
       });
     for (auto& t : pool) t.join();
     int lost = 0, held95 = 0, failed = 0;
@@ -134,7 +139,7 @@ int main(int argc, char** argv) {
     for (int s = 0; s < seeds; ++s) {
       const SeedResult& r = results[s];
       if (!r.ok) ++failed;
-      if (r.lost) lost_list += (lost++ ? "," : "") + std::to_string(s + 1);
+      if (r.lost) lost_list += (lost++ ? "," : "") + std::to_string(first_seed + s);
       held += r.separation_held / seeds;
       held95 += r.separation_held >= 0.95;
       view += r.in_view / seeds;
@@ -144,7 +149,7 @@ int main(int argc, char** argv) {
     if (std::getenv("MCDT_STUDY_VERBOSE"))
       for (int s = 0; s < seeds; ++s)
         std::fprintf(stderr, "%s seed %d: separation held %.2f min %.1f, in view %.3f, final error %.2f m\n", v.name,
-                     s + 1, results[s].separation_held, results[s].min_separation, results[s].in_view,
+                     first_seed + s, results[s].separation_held, results[s].min_separation, results[s].in_view,
                      results[s].final_error);
     std::sort(mins.begin(), mins.end());
     std::sort(errors.begin(), errors.end());
