@@ -100,8 +100,9 @@ void FormationMpcNode::remember_teammate(const Packet& packet) {
     ++counters_.rejected_teammate_poses;
     return;
   }
-  Teammate& t = teammates_[packet.stamp().robot_id];
-  if (packet.stamp().capture_time >= t.stamp) t = {mate->pose.position, packet.stamp().capture_time};
+  const Teammate fresh{mate->pose.position, packet.stamp().capture_time};
+  auto [it, inserted] = teammates_.emplace(packet.stamp().robot_id, fresh);
+  if (!inserted && fresh.stamp >= it->second.stamp) it->second = fresh;  // never go back to an older pose
 }
 
 std::vector<Eigen::Vector3d> FormationMpcNode::fresh_teammates(TimeNs now) {
