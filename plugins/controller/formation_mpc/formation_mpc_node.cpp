@@ -148,6 +148,26 @@ Eigen::Vector3d FormationMpcNode::plan_velocity(const Eigen::Vector3d& self, con
   return velocity;
 }
 
+HorizonReference FormationMpcNode::choose_reference(const Track& track, const geometry::Pose& pose,
+                                                   const std::vector<Eigen::Vector3d>& mates, TimeNs now,
+                                                   double& yaw_rate) {
+  const int steps = mpc_->params().steps;
+  if (!trusted(track, now)) {
+    ++counters_.held;
+    if (!hold_) hold_ = pose.position;
+    return hold_reference(*hold_, steps);
+  }
+  ++counters_.followed;
+  hold_.reset();
+  PersonPrediction person;
+  person.velocity = track.state.tail<3>();
+  person.position = track.state.head<3>() + std::max(0.0, seconds(now - track.time)) * person.velocity;
+  const bool tie_positive =
+      std::all_of(teammates_.begin(), teammates_.end(), [&](const auto& m) { return robot_id_ < m.first; });
+  yaw_rate = yaw_rate_toward(person, pose.position, last_command_, pose.rpy.z(), yaw_gain_, max_yaw_rate_);
+  return follow_reference(goal_, person, pose.position, mates, tie_positive, steps, mpc_->params().dt);
+}
+
 Status FormationMpcNode::process(ProcessContext& ctx) {
   if (const Packet mate = ctx.input("teammates")) remember_teammate(mate);
   const Track* track = ctx.get<Track>("track");
@@ -166,24 +186,7 @@ Status FormationMpcNode::process(ProcessContext& ctx) {
   }
   const Eigen::Vector3d self = pose->pose.position;
   const std::vector<Eigen::Vector3d> mates = fresh_teammates(now);
-  const int steps = mpc_->params().steps;
-  HorizonReference ref;
-  if (trusted(*track, now)) {
-    ++counters_.followed;
-    hold_.reset();
-    PersonPrediction person;
-    const double age = seconds(now - track->time);
-    person.velocity = track->state.tail<3>();
-    person.position = track->state.head<3>() + std::max(0.0, age) * person.velocity;
-    const bool tie_positive = std::all_of(teammates_.begin(), teammates_.end(),
-                                          [&](const auto& m) { return robot_id_ < m.first; });
-    ref = follow_reference(goal_, person, self, mates, tie_positive, steps, mpc_->params().dt);
-    cmd.yaw_rate = yaw_rate_toward(person, self, last_command_, pose->pose.rpy.z(), yaw_gain_, max_yaw_rate_);
-  } else {
-    ++counters_.held;
-    if (!hold_) hold_ = self;
-    ref = hold_reference(*hold_, steps);
-  }
+  const HorizonReference ref = choose_reference(*track, pose->pose, mates, now, cmd.yaw_rate);
   const Eigen::Vector3d velocity = plan_velocity(self, ref) + teammate_repulsion(self, mates, repulsion_);
   cmd.velocity = velocity.cwiseMax(-max_velocity_).cwiseMin(max_velocity_);
   last_command_ = cmd.velocity;

@@ -10,6 +10,7 @@
 #include <mcdt/control/double_integrator_mpc.hpp>
 #include <mcdt/control/formation_geometry.hpp>
 #include <mcdt/descriptor.hpp>
+#include <mcdt/geometry/frames.hpp>
 #include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 
@@ -68,6 +69,9 @@ class FormationMpcNode : public Node {
   void remember_teammate(const Packet& packet);
   std::vector<Eigen::Vector3d> fresh_teammates(TimeNs now);
   bool trusted(const Track& track, TimeNs now);
+  /// Follow (and set the yaw rate toward the person) or hold, by the track's trust.
+  HorizonReference choose_reference(const Track& track, const geometry::Pose& pose,
+                                    const std::vector<Eigen::Vector3d>& mates, TimeNs now, double& yaw_rate);
   Eigen::Vector3d plan_velocity(const Eigen::Vector3d& self, const HorizonReference& ref);
 
   std::optional<DoubleIntegratorMpc> mpc_;
