@@ -3,6 +3,8 @@
 // evaluation's per-run overlays (`mcdt eval --overlay`).
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -56,6 +58,79 @@ TEST(FormationMpcFleet, OneOverlayLineSwapsTheControllerAndTheFleetTracks) {
   // The square at 1 m/s: the person stays in the images (the estimate, not the truth,
   // steers the drones; a regression guard, not a paper figure).
   EXPECT_GE(double(in_view) / frames, 0.95);
+}
+
+// Three drones, each hearing both teammates through a queue port: the decentralised spread
+// places them apart around the walking person and the repulsion keeps them apart. (With
+// drone.yaml's `latest` binding each drone hears only the newest teammate: measured over
+// these seeds, the smallest final gap is then 1-21 deg instead of 68-76 deg.)
+struct ThreeDroneRun {
+  double min_distance = 1e9, final_gap_deg = 0;
+  bool ok = false;
+};
+
+ThreeDroneRun run_three_drones(std::uint64_t seed, bool queue_teammates) {
+  ThreeDroneRun out;
+  std::string robots;
+  for (int i = 1; i <= 3; ++i)
+    robots += "  - {name: mav" + std::to_string(i) + ", id: " + std::to_string(i) + ", pipeline: " + kPipelines +
+              "drone.yaml}\n";
+  const std::string yaml =
+      "fleet: three\nmode: deterministic\nseed: 1\nduration_s: 60\nworld:\n  nodes:\n"
+      "    - name: sim\n      plugin: sim_world\n      tick_hz: 40\n"
+      "      params: {scenario: random_walk, person_speed: 1.0, robot_ids: [1, 2, 3], start_spacing_deg: 30}\n"
+      "      inputs:\n        commands: {from: \"*/controller.command\", policy: queue, size: 64, feedback: true}\n"
+      "    - name: bus\n      plugin: measurement_link\n      inputs:\n"
+      "        in: {from: \"*/b2w.measurements\", policy: queue, size: 64}\nrobots:\n" + robots;
+  auto registry = std::make_shared<mcdt::PluginRegistry>();
+  mcdt::Diagnostics diags;
+  if (!registry->load_directory(MCDT_PLUGIN_DIR).ok()) return out;
+  auto spec = mcdt::load_config_string(yaml, "three.yaml", *registry, diags);
+  if (!spec || !mcdt::apply_overlay_file(*spec, kPipelines + "controllers/formation_mpc.yaml", *registry, diags).ok()) {
+    ADD_FAILURE() << diags.str();
+    return out;
+  }
+  for (auto& n : spec->nodes)
+    for (auto& in : n.inputs)
+      if (in.port == "teammates" && queue_teammates) in.policy = mcdt::InputPolicy::kQueue, in.queue_size = 64;
+  mcdt::EngineOptions options;
+  options.load_default_plugins = false;
+  options.seed = seed;
+  options.duration = mcdt::from_seconds(60.0);
+  auto engine = mcdt::Engine::from_spec(std::move(*spec), registry, options);
+  if (!engine) {
+    ADD_FAILURE() << engine.status().to_string();
+    return out;
+  }
+  double gap = 0;
+  (void)(*engine)->subscribe("world/sim.truth", [&](const mcdt::Packet& p) {
+    const auto* g = p.get<mcdt::GroundTruth>();
+    std::vector<double> bearings;
+    for (std::size_t i = 0; i < g->robots.size(); ++i) {
+      const Eigen::Vector3d d = g->robots[i].true_pose.position - g->person_position;
+      bearings.push_back(std::atan2(d.y(), d.x()));
+      for (std::size_t j = 0; j < i; ++j)
+        out.min_distance =
+            std::min(out.min_distance, (g->robots[i].true_pose.position - g->robots[j].true_pose.position).norm());
+    }
+    gap = 2 * M_PI;
+    for (std::size_t i = 0; i < bearings.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j) gap = std::min(gap, std::abs(std::remainder(bearings[i] - bearings[j], 2 * M_PI)));
+  });
+  out.ok = (*engine)->run().status.ok();
+  out.final_gap_deg = gap * 180 / M_PI;
+  return out;
+}
+
+TEST(FormationMpcFleet, ThreeDronesSpreadAroundTheWalkingPerson) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const ThreeDroneRun r = run_three_drones(seed, true);
+    ASSERT_TRUE(r.ok) << "seed " << seed;
+    EXPECT_GE(r.min_distance, 2.0) << "seed " << seed;
+    // Started 30 deg apart; the target is min(360/3, 90) = 90 deg. The bearings are the
+    // truth's, the drones spread from their biased estimates: 60 deg is the floor.
+    EXPECT_GE(r.final_gap_deg, 60.0) << "seed " << seed;
+  }
 }
 
 TEST(FormationMpcFleet, EvaluationOverlaysApplyToEveryRun) {
