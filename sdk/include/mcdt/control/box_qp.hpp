@@ -59,8 +59,8 @@ struct BoxQpSolution {
   Eigen::VectorXd x;
   double objective = 0.0;
   double kkt_residual = 0.0;  ///< || x - clamp(x - grad f(x), lb, ub) ||_inf: 0 exactly at the optimum
-  int iterations = 0;
-  bool converged = false;     ///< kkt_residual <= tolerance within max_iterations
+  int iterations = 0;         ///< active-set steps plus projected-Newton steps
+  bool converged = false;     ///< kkt_residual <= tolerance
 };
 
 /// Sizes agree, every number is finite (bounds may be infinite), lb <= ub, lower <= upper,
