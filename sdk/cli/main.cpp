@@ -8,6 +8,7 @@
 //   mcdt run FLEET --robot NAME [--domain D] [--team T] [--epoch UNIX_S] ...   (robot_command.hpp)
 //   mcdt launch FLEET [--duration S] [--log-dir DIR] [-- RUN OPTIONS]        (launch_command.hpp)
 //   mcdt eval FILE [--seeds N] [--jobs J] [--out DIR] [--duration S] [--scenario NAME]... [--dataset NAME]...
+//             [--overlay FILE]...
 //
 // Exit codes: 0 success; 1 usage, configuration or lookup error (nothing ran);
 // 2 the run started and failed.
@@ -408,6 +409,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   eval->add_option("--scenario", eval_args.scenarios, "Only this scenario; repeatable")->allow_extra_args(false);
   eval->add_option("--dataset", eval_args.datasets, "Only this dataset; repeatable")->allow_extra_args(false);
+  eval->add_option("--overlay", eval_args.overlays, "Apply this overlay to every run (before the dataset's); repeatable")
+      ->allow_extra_args(false);
   eval->add_option("--plugin-path,-P", eval_args.plugin_paths, "Also load plugins from DIR; repeatable")
       ->allow_extra_args(false);
 
