@@ -262,8 +262,22 @@ void print_summary(const mcdt::RunSummary& s) {
   }
 }
 
+/// -v: why each node did not run, most frequent reasons first.
+void print_did_not_run_reasons(const mcdt::RunSummary& s) {
+  bool any = false;
+  for (const auto& n : s.nodes) {
+    if (n.did_not_run_reasons.empty()) continue;
+    if (!any) fmt::print("\ndid-not-run reasons (most frequent first):\n");
+    any = true;
+    fmt::print("  {} ({}):", n.name, n.did_not_run);
+    for (std::size_t i = 0; i < n.did_not_run_reasons.size(); ++i)
+      fmt::print("{} {} x{}", i ? "," : "", n.did_not_run_reasons[i].reason, n.did_not_run_reasons[i].count);
+    fmt::print("\n");
+  }
+}
+
 int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_t> seed, std::optional<double> duration,
-            const std::string& mode) {
+            const std::string& mode, bool verbose) {
   auto reg = std::make_shared<mcdt::PluginRegistry>();
   if (!load_plugins(*reg, c)) return 1;
   mcdt::Diagnostics diags;
@@ -320,6 +334,7 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   std::fflush(stdout);
   fmt::print("\n");
   print_summary(summary);
+  if (verbose) print_did_not_run_reasons(summary);
   const double sim = mcdt::seconds(summary.end_time);
   fmt::print("\n{} mode, simulated {:.3f} s in {:.3f} s wall (x{:.1f})\n", mcdt::to_string(e.mode()), sim,
              summary.wall_seconds, summary.wall_seconds > 0 ? sim / summary.wall_seconds : 0.0);
@@ -344,7 +359,7 @@ int main(int argc, char** argv) {
                                         std::to_string(mcdt::kPluginAbiVersion) + ", " + MCDT_TOOLCHAIN_TAG + ")");
   app.require_subcommand(1);
   bool verbose = false, quiet = false;
-  app.add_flag("-v,--verbose", verbose, "Debug logging, including every node's summary at the end of a run");
+  app.add_flag("-v,--verbose", verbose, "Debug logging, and after a run each node's did-not-run reasons");
   app.add_flag("-q,--quiet", quiet, "Only errors in the log");
 
   Common common;
@@ -399,7 +414,7 @@ int main(int argc, char** argv) {
   mcdt::set_log_level(verbose ? mcdt::LogLevel::kDebug : quiet ? mcdt::LogLevel::kError : mcdt::LogLevel::kWarning);
   spdlog::set_pattern("[%l] %v");
 
-  if (*run) return cmd_run(file, common, seed, duration, mode);
+  if (*run) return cmd_run(file, common, seed, duration, mode, verbose);
   if (*validate) return cmd_validate(file, common);
   if (*plugins) return cmd_plugins(common);
   if (*inspect) return cmd_inspect(type, common);

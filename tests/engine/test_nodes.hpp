@@ -278,6 +278,50 @@ class BadEmit : public Node {
   }
 };
 
+/// picky (typed ports): "did not run" with "odd" on odd values, "multiple of four" on
+/// multiples of 4, and "value <n>" for every value when `name_value` is set.
+class Picky : public Node {
+ public:
+  static constexpr Input<Scalar> kIn{"in"};
+  static constexpr Output<Scalar> kOut{"out"};
+  static NodeDescriptor describe() {
+    return NodeDescriptor("picky", NodeKind::kFilter, "Skips values, saying why.")
+        .input(kIn, "value")
+        .output(kOut, "the values it kept")
+        .param({"name_value", ParamType::kBool, false, {}, {}, {}, {}, "every value its own reason"});
+  }
+  Status open(const Params& p, const NodeContext&) override {
+    name_value_ = p.get_or<bool>("name_value", false);
+    return OkStatus();
+  }
+  Status process(ProcessContext& ctx) override {
+    const Scalar* in = ctx.get(kIn);
+    const auto v = static_cast<std::int64_t>(in->value);
+    if (name_value_) return ctx.did_not_run("value " + std::to_string(v));
+    if (v % 2 != 0) return ctx.did_not_run("odd");
+    if (v % 4 == 0) return ctx.did_not_run("multiple of four");
+    ctx.emit(kOut, *in);
+    return OkStatus();
+  }
+
+ private:
+  bool name_value_ = false;
+};
+
+/// bad_read: reads an input port it does not declare (a typo of "in").
+class BadRead : public Node {
+ public:
+  static NodeDescriptor describe() {
+    return NodeDescriptor("bad_read", NodeKind::kFilter, "Reads a wrong port.")
+        .input<Scalar>("in", "value")
+        .output<Scalar>("out", "value");
+  }
+  Status process(ProcessContext& ctx) override {
+    if (!ctx.get<Scalar>("inn")) return ctx.did_not_run("no input");
+    return OkStatus();
+  }
+};
+
 inline std::shared_ptr<PluginRegistry> make_registry() {
   auto reg = std::make_shared<PluginRegistry>();
   PluginManifest m{"engine_test", "engine test nodes", {}};
@@ -291,7 +335,9 @@ inline std::shared_ptr<PluginRegistry> make_registry() {
       .add<Skipper>()
       .add<Delayer>()
       .add<BadOpen>()
-      .add<BadEmit>();
+      .add<BadEmit>()
+      .add<Picky>()
+      .add<BadRead>();
   reg->add_static(std::move(m));
   return reg;
 }

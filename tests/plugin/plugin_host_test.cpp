@@ -42,9 +42,9 @@ class FakeContext : public mcdt::ProcessContext {
   mcdt::TimeNs now() const override { return 0; }
   const mcdt::Stamp& stamp() const override { return stamp_; }
   bool is_tick() const override { return true; }
-  mcdt::Packet input(const std::string&) const override { return input_; }
-  void emit_packet(const std::string& port, mcdt::Packet) override { emitted.push_back(port); }
-  void emit_packet_after(const std::string& port, mcdt::Packet, mcdt::TimeNs) override { emitted.push_back(port); }
+  mcdt::Packet input(std::string_view) const override { return input_; }
+  void emit_packet(std::string_view port, mcdt::Packet) override { emitted.emplace_back(port); }
+  void emit_packet_after(std::string_view port, mcdt::Packet, mcdt::TimeNs) override { emitted.emplace_back(port); }
   mcdt::Status did_not_run(const std::string&) override { return mcdt::OkStatus(); }
   void set_service_time(mcdt::TimeNs) override {}
   void end_of_stream() override {}
@@ -52,7 +52,7 @@ class FakeContext : public mcdt::ProcessContext {
   std::vector<std::string> emitted;
 
  protected:
-  const mcdt::Packet& input_ref(const std::string&) const override { return input_; }
+  const mcdt::Packet& input_ref(std::string_view) const override { return input_; }
 
  private:
   mcdt::Stamp stamp_{};

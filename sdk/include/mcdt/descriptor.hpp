@@ -6,10 +6,12 @@
 /// node, and `mcdt inspect` prints them. A node class provides a static `describe()`:
 ///
 /// \code
+///   static constexpr mcdt::Input<mcdt::Scalar> kIn{"in"};      // port.hpp: the name and
+///   static constexpr mcdt::Output<mcdt::Scalar> kOut{"out"};   // type, written once
 ///   static mcdt::NodeDescriptor describe() {
 ///     return mcdt::NodeDescriptor("gain", mcdt::NodeKind::kFilter, "Multiplies a scalar.")
-///         .input<mcdt::Scalar>("in", "value to scale")
-///         .output<mcdt::Scalar>("out", "scaled value")
+///         .input(kIn, "value to scale")
+///         .output(kOut, "scaled value")
 ///         .param(mcdt::ParamSpec{"gain", mcdt::ParamType::kDouble, 1.0, -1e6, 1e6, {}, {},
 ///                                "multiplier (unitless)"});
 ///   }
@@ -22,6 +24,7 @@
 
 #include "mcdt/message_type.hpp"
 #include "mcdt/params.hpp"
+#include "mcdt/port.hpp"
 
 namespace mcdt {
 
@@ -57,6 +60,22 @@ class NodeDescriptor {
   NodeDescriptor(std::string type_name, NodeKind kind, std::string doc)
       : type_name_(std::move(type_name)), kind_(kind), doc_(std::move(doc)) {}
 
+  /// Declares a typed port (port.hpp); process() uses the same constant.
+  template <class T>
+  NodeDescriptor& input(const Input<T>& port, std::string doc) {
+    return input<T>(std::string(port.name()), std::move(doc));
+  }
+  /// An input that may stay unconnected (it then reads as empty).
+  template <class T>
+  NodeDescriptor& optional_input(const Input<T>& port, std::string doc) {
+    return optional_input<T>(std::string(port.name()), std::move(doc));
+  }
+  template <class T>
+  NodeDescriptor& output(const Output<T>& port, std::string doc) {
+    return output<T>(std::string(port.name()), std::move(doc));
+  }
+
+  /// String forms, for plugins without port constants.
   template <class T>
   NodeDescriptor& input(std::string name, std::string doc) {
     inputs_.push_back({std::move(name), message_type<T>().id(), std::move(doc), false});

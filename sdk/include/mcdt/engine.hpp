@@ -50,6 +50,12 @@ struct PortStats {
   std::uint64_t stale = 0;     ///< feedback packets withheld as older than max_staleness
 };
 
+/// How often a node gave one did_not_run() reason.
+struct ReasonCount {
+  std::string reason;
+  std::uint64_t count = 0;
+};
+
 struct NodeStats {
   std::string name;
   std::string type;
@@ -58,6 +64,11 @@ struct NodeStats {
   std::uint64_t errors = 0;
   std::uint64_t emitted = 0;
   std::vector<PortStats> inputs;
+  /// The most frequent did_not_run() reasons (at most kTopReasons), most frequent first;
+  /// their counts sum to did_not_run when the node gave few distinct reasons. Beyond 16
+  /// distinct texts, new ones are counted together as "(other reasons)".
+  std::vector<ReasonCount> did_not_run_reasons;
+  static constexpr std::size_t kTopReasons = 5;
 };
 
 /// A failure of one node's process(), with the stamp it was processing.

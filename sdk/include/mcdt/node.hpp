@@ -10,15 +10,17 @@
 /// \code
 ///   class Gain : public mcdt::Node {
 ///    public:
+///     static constexpr mcdt::Input<mcdt::Scalar> kIn{"in"};     // see port.hpp
+///     static constexpr mcdt::Output<mcdt::Scalar> kOut{"out"};
 ///     static mcdt::NodeDescriptor describe();          // ports and parameters
 ///     mcdt::Status open(const mcdt::Params& p, const mcdt::NodeContext&) override {
 ///       gain_ = p.get<double>("gain");
 ///       return mcdt::OkStatus();
 ///     }
 ///     mcdt::Status process(mcdt::ProcessContext& ctx) override {
-///       const auto* in = ctx.get<mcdt::Scalar>("in");
+///       const mcdt::Scalar* in = ctx.get(kIn);
 ///       if (!in) return ctx.did_not_run("no input");
-///       ctx.emit("out", mcdt::Scalar{in->value * gain_});
+///       ctx.emit(kOut, mcdt::Scalar{in->value * gain_});
 ///       return mcdt::OkStatus();
 ///     }
 ///    private:
@@ -29,9 +31,11 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <string_view>
 
 #include "mcdt/packet.hpp"
 #include "mcdt/params.hpp"
+#include "mcdt/port.hpp"
 #include "mcdt/stamp.hpp"
 #include "mcdt/status.hpp"
 
@@ -62,37 +66,63 @@ class ProcessContext {
   virtual bool is_tick() const = 0;
 
   /// The packet on input `port` for this run, or an empty Packet when none is available
-  /// (never arrived, consumed, or older than the port's staleness bound).
-  virtual Packet input(const std::string& port) const = 0;
-
-  /// Typed input; nullptr when absent or of another type.
+  /// (never arrived, consumed, or older than the port's staleness bound). Reading a port
+  /// the descriptor does not declare fails the run with an error naming node and port.
+  virtual Packet input(std::string_view port) const = 0;
   template <class T>
-  const T* get(const std::string& port) const {
-    // Keep the packet alive in the context's slot: input() returns a copy of a slot that
-    // lives for the whole process() call.
-    return input_ref(port).get<T>();
+  Packet input(const Input<T>& port) const {
+    return input_ref(port.name());
   }
 
-  /// Publishes a packet on output `port`. Unknown ports are reported as an error at the
-  /// end of the run.
-  virtual void emit_packet(const std::string& port, Packet packet) = 0;
-
-  /// Publishes a value with this run's stamp (or an explicit one).
+  /// Typed input; nullptr when absent. The slot lives for the whole process() call.
   template <class T>
-  void emit(const std::string& port, T value) {
+  const T* get(const Input<T>& port) const {
+    return input_ref(port.name()).template get<T>();
+  }
+  /// String form, for plugins without port constants: nullptr when absent or of another type.
+  template <class T>
+  const T* get(std::string_view port) const {
+    return input_ref(port).template get<T>();
+  }
+
+  /// Publishes a packet on output `port`. An undeclared port or a packet of another type
+  /// than the port's is reported as an error at the end of the run.
+  virtual void emit_packet(std::string_view port, Packet packet) = 0;
+  template <class T>
+  void emit_packet(const Output<T>& port, Packet packet) {
+    emit_packet(port.name(), std::move(packet));
+  }
+
+  /// Publishes a value with this run's stamp (or an explicit one). With a typed port the
+  /// value's type is checked at compile time.
+  template <class T>
+  void emit(const Output<T>& port, detail::NonDeducedT<T> value) {
+    emit_packet(port.name(), make_packet(std::move(value), stamp()));
+  }
+  template <class T>
+  void emit(const Output<T>& port, detail::NonDeducedT<T> value, const Stamp& s) {
+    emit_packet(port.name(), make_packet(std::move(value), s));
+  }
+  template <class T>
+  void emit(std::string_view port, T value) {
     emit_packet(port, make_packet(std::move(value), stamp()));
   }
   template <class T>
-  void emit(const std::string& port, T value, const Stamp& s) {
+  void emit(std::string_view port, T value, const Stamp& s) {
     emit_packet(port, make_packet(std::move(value), s));
   }
 
   /// Publishes a packet that reaches consumers `delay` after the end of this run (a
   /// transport's latency). Deterministic mode schedules it on the simulated clock.
-  virtual void emit_packet_after(const std::string& port, Packet packet, TimeNs delay) = 0;
+  virtual void emit_packet_after(std::string_view port, Packet packet, TimeNs delay) = 0;
+  template <class T>
+  void emit_packet_after(const Output<T>& port, Packet packet, TimeNs delay) {
+    emit_packet_after(port.name(), std::move(packet), delay);
+  }
 
   /// Marks this call as "did not run on this frame" (distinct from "ran and found
-  /// nothing"). Counted per node; returns OkStatus() so a node can `return ctx.did_not_run(...)`.
+  /// nothing"). Counted per node with its reason (RunSummary keeps the most frequent
+  /// ones); returns OkStatus() so a node can `return ctx.did_not_run(...)`.
   virtual Status did_not_run(const std::string& reason) = 0;
 
   /// Deterministic mode: this run takes `t` of simulated time (overrides the node's
@@ -107,7 +137,7 @@ class ProcessContext {
   virtual std::mt19937_64& rng() = 0;
 
  protected:
-  virtual const Packet& input_ref(const std::string& port) const = 0;
+  virtual const Packet& input_ref(std::string_view port) const = 0;
 };
 
 class Node {

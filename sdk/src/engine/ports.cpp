@@ -2,122 +2,100 @@
 // scheduler. In realtime mode every function here that touches a node's ports is called
 // with that node's mutex held.
 
-#include <cmath>
 #include <limits>
 
-#include "engine/engine_impl.hpp"
+#include "engine/dataflow.hpp"
+#include "engine/support.hpp"
 
 namespace mcdt::engine_detail {
-
-std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::uint64_t node_seed(std::uint64_t run_seed, const std::string& node_name) {
-  unsigned char bytes[8];
-  for (int i = 0; i < 8; ++i) bytes[i] = static_cast<unsigned char>(run_seed >> (8 * i));
-  std::uint64_t h = fnv1a64(bytes, sizeof bytes);
-  return fnv1a64(node_name.data(), node_name.size(), h);
-}
-
-TimeNs tick_time(TimeNs offset, double hz, std::uint64_t k) {
-  long double t = static_cast<long double>(k) * 1e9L / static_cast<long double>(hz);
-  return offset + static_cast<TimeNs>(std::llround(t));
-}
-
-TypeId TypeId::parse(const std::string& id) {
-  TypeId t;
-  t.id = id;
-  auto slash = id.rfind('/');
-  if (slash == std::string::npos) {
-    t.name = id;
-    return t;
-  }
-  t.name = id.substr(0, slash);
-  try {
-    t.version = std::stoi(id.substr(slash + 1));
-  } catch (...) {
-    t.version = 0;
-  }
-  return t;
-}
 
 // ---------------------------------------------------------------------------------------
 // Context
 
-Context::Context(Runtime* rt, NodeRt* node) : rt_(rt), node_(node) {
-  in.resize(node->inputs.size());
+namespace {
+template <class Defs>
+std::string port_names(const Defs& defs) {
+  std::string names;
+  for (const auto& d : defs) names += (names.empty() ? "" : ", ") + d.name;
+  return names.empty() ? "none" : names;
+}
+}  // namespace
+
+Context::Context(const NodeDef& def, std::mt19937_64& rng, bool realtime)
+    : def_(def), rng_(rng), realtime_(realtime) {
+  in.resize(def.inputs.size());
   out.reserve(16);
 }
 
-TimeNs Context::now() const { return rt_->realtime() ? steady_now() : now_; }
+TimeNs Context::now() const { return realtime_ ? steady_now() : now_; }
 
-std::mt19937_64& Context::rng() { return node_->rng; }
+void Context::begin(TimeNs now, bool tick) {
+  now_ = now;
+  tick_ = tick;
+  dnr_ = eos_ = has_override_ = false;
+  service_override_ = 0;
+  misuse_.clear();
+}
 
-Status Context::did_not_run(const std::string& /*reason*/) {
+Status Context::did_not_run(const std::string& reason) {
   dnr_ = true;
+  dnr_reason_.assign(reason);  // reuses the buffer: no allocation for a reason that fits
   return OkStatus();
 }
 
-const Packet& Context::input_ref(const std::string& port) const {
+const Packet& Context::input_ref(std::string_view port) const {
   static const Packet kEmpty;
-  const auto& ins = node_->inputs;
+  const auto& ins = def_.inputs;
   for (std::size_t i = 0; i < ins.size(); ++i)
     if (ins[i].name == port) return in[i];
+  report("read undeclared input port '" + std::string(port) + "'; inputs of '" + def_.type +
+         "': " + port_names(ins));
   return kEmpty;
 }
 
-void Context::emit_packet(const std::string& port, Packet packet) { add_output(port, std::move(packet), 0); }
+void Context::emit_packet(std::string_view port, Packet packet) { add_output(port, std::move(packet), 0); }
 
-void Context::emit_packet_after(const std::string& port, Packet packet, TimeNs delay) {
+void Context::emit_packet_after(std::string_view port, Packet packet, TimeNs delay) {
   add_output(port, std::move(packet), delay < 0 ? 0 : delay);
 }
 
-void Context::add_output(const std::string& port, Packet packet, TimeNs delay) {
-  const auto& outs = node_->outputs;
+void Context::add_output(std::string_view port, Packet packet, TimeNs delay) {
+  const auto& outs = def_.outputs;
   for (std::size_t i = 0; i < outs.size(); ++i) {
     if (outs[i].name != port) continue;
     if (packet.empty()) {
-      if (emit_error.empty()) emit_error = "emitted an empty packet on output '" + port + "'";
+      report("emitted an empty packet on output '" + std::string(port) + "'");
       return;
     }
     if (!outs[i].type.matches(packet.type())) {
-      if (emit_error.empty())
-        emit_error = "emitted a " + packet.type().id() + " packet on output '" + port + "', which carries " +
-                     outs[i].type.id;
+      report("emitted a " + packet.type().id() + " packet on output '" + std::string(port) + "', which carries " +
+             outs[i].type.id);
       return;
     }
     out.push_back(OutItem{static_cast<std::uint32_t>(i), delay, std::move(packet)});
     return;
   }
-  if (!emit_error.empty()) return;
-  std::string names;
-  for (const auto& o : outs) names += (names.empty() ? "" : ", ") + o.name;
-  emit_error = "emitted on unknown output port '" + port + "'; outputs of '" + node_->type +
-               "': " + (names.empty() ? "none" : names);
+  if (!misuse_.empty()) return;
+  report("emitted on unknown output port '" + std::string(port) + "'; outputs of '" + def_.type +
+         "': " + port_names(outs));
 }
 
 // ---------------------------------------------------------------------------------------
 // Policies
 
 namespace {
-void sync_prune(NodeRt& n) {
+void sync_prune(const NodeDef& d, NodeState& n) {
   for (;;) {
     TimeNs tmax = std::numeric_limits<TimeNs>::min();
-    for (auto sp : n.sync_ports) {
-      const InPort& p = n.inputs[sp];
+    for (auto sp : d.sync_ports) {
+      const InputState& p = n.inputs[sp];
       if (p.ring.empty()) return;
       tmax = std::max(tmax, p.ring.front().stamp().capture_time);
     }
     bool popped = false;
-    for (auto sp : n.sync_ports) {
-      InPort& p = n.inputs[sp];
-      while (!p.ring.empty() && p.ring.front().stamp().capture_time < tmax - n.sync_tolerance) {
+    for (auto sp : d.sync_ports) {
+      InputState& p = n.inputs[sp];
+      while (!p.ring.empty() && p.ring.front().stamp().capture_time < tmax - d.sync_tolerance) {
         (void)p.ring.pop();
         ++p.dropped;
         popped = true;
@@ -126,20 +104,50 @@ void sync_prune(NodeRt& n) {
     if (!popped) return;
   }
 }
+
+bool sync_ready(const NodeDef& d, const NodeState& n, std::uint64_t& newest_seq) {
+  newest_seq = 0;
+  for (auto sp : d.sync_ports) {
+    const InputState& p = n.inputs[sp];
+    if (p.ring.empty()) return false;
+    newest_seq = std::max(newest_seq, p.ring.front_seq());
+  }
+  return true;
+}
+
+/// Feedback: the slot's packet unless older than the port's staleness bound (counted
+/// once per packet, as stale and not again as dropped).
+void read_feedback(const InputDef& d, InputState& p, Packet& slot, TimeNs now) {
+  if (p.ring.empty()) return;
+  const Packet& f = p.ring.front();
+  if (d.max_staleness && now - f.stamp().capture_time > *d.max_staleness) {
+    if (!p.stale_counted) {
+      ++p.stale;
+      p.stale_counted = true;
+      p.unread = false;
+    }
+    return;
+  }
+  slot = f;
+  p.unread = false;
+}
 }  // namespace
 
-bool Runtime::store_arrival(NodeRt& n, std::uint32_t port, Packet&& pkt) {
-  InPort& p = n.inputs[port];
+bool Dataflow::store_arrival(NodeState& n, std::uint32_t port, Packet&& pkt) {
+  const InputDef& d = n.def.inputs[port];
+  InputState& p = n.inputs[port];
   ++p.received;
   const std::uint64_t seq = ++n.arrivals;
-  switch (p.kind) {
+  switch (d.kind) {
     case PortKind::kTrigger:
     case PortKind::kQueue:  // a full block queue never gets here
+    case PortKind::kSync:
       if (p.ring.full()) {
         (void)p.ring.pop();
         ++p.dropped;
       }
       p.ring.push(std::move(pkt), seq);
+      if (d.kind == PortKind::kSync) sync_prune(n.def, n);
       break;
     case PortKind::kLatest:
     case PortKind::kFeedback:
@@ -151,68 +159,44 @@ bool Runtime::store_arrival(NodeRt& n, std::uint32_t port, Packet&& pkt) {
       p.unread = true;
       p.stale_counted = false;
       break;
-    case PortKind::kSync:
-      if (p.ring.full()) {
-        (void)p.ring.pop();
-        ++p.dropped;
-      }
-      p.ring.push(std::move(pkt), seq);
-      sync_prune(n);
-      break;
   }
-  return p.triggers;
+  return d.triggers;
 }
 
-WorkItem Runtime::pick_work(NodeRt& n) const {
+WorkItem Dataflow::pick_work(const NodeState& n, bool ticks) const {
   WorkItem best;
-  if (n.pending_tick && !stopping.load(std::memory_order_relaxed)) {
+  if (n.pending_tick && ticks) {
     best.kind = WorkItem::kTick;
     return best;
   }
   std::uint64_t best_seq = std::numeric_limits<std::uint64_t>::max();
   for (std::uint32_t i = 0; i < n.inputs.size(); ++i) {
-    const InPort& p = n.inputs[i];
-    if ((p.kind == PortKind::kTrigger || p.kind == PortKind::kQueue) && !p.ring.empty() &&
-        p.ring.front_seq() < best_seq) {
+    const PortKind kind = n.def.inputs[i].kind;
+    const InputState& p = n.inputs[i];
+    if ((kind == PortKind::kTrigger || kind == PortKind::kQueue) && !p.ring.empty() && p.ring.front_seq() < best_seq) {
       best_seq = p.ring.front_seq();
       best.kind = WorkItem::kPort;
       best.port = i;
     }
   }
-  if (!n.sync_ports.empty()) {
-    std::uint64_t seq = 0;
-    bool ready = true;
-    for (auto sp : n.sync_ports) {
-      const InPort& p = n.inputs[sp];
-      if (p.ring.empty()) {
-        ready = false;
-        break;
-      }
-      seq = std::max(seq, p.ring.front_seq());
-    }
-    if (ready && seq < best_seq) {
-      best.kind = WorkItem::kSync;
-      best.port = n.sync_ports.front();
-    }
+  std::uint64_t sync_seq = 0;
+  if (!n.def.sync_ports.empty() && sync_ready(n.def, n, sync_seq) && sync_seq < best_seq) {
+    best.kind = WorkItem::kSync;
+    best.port = n.def.sync_ports.front();
   }
   return best;
 }
 
-void Runtime::prepare_inputs(NodeRt& n, const WorkItem& item, TimeNs now) {
+void Dataflow::prepare_inputs(NodeState& n, const WorkItem& item, TimeNs now) {
   Context& c = *n.ctx;
   c.begin(now, item.kind == WorkItem::kTick);
   for (std::uint32_t i = 0; i < n.inputs.size(); ++i) {
-    InPort& p = n.inputs[i];
-    switch (p.kind) {
+    const InputDef& d = n.def.inputs[i];
+    InputState& p = n.inputs[i];
+    switch (d.kind) {
       case PortKind::kTrigger:
       case PortKind::kQueue:
-        if (item.kind == WorkItem::kPort && item.port == i) {
-          c.in[i] = p.ring.pop();
-          if (!p.blocked.empty()) {  // deterministic block: the waiting packet moves in
-            p.ring.push(std::move(p.blocked.front()), ++n.arrivals);
-            p.blocked.pop_front();
-          }
-        }
+        if (item.kind == WorkItem::kPort && item.port == i) c.in[i] = p.ring.pop();
         break;
       case PortKind::kSync:
         if (item.kind == WorkItem::kSync) c.in[i] = p.ring.pop();
@@ -224,72 +208,23 @@ void Runtime::prepare_inputs(NodeRt& n, const WorkItem& item, TimeNs now) {
         }
         break;
       case PortKind::kFeedback:
-        if (!p.ring.empty()) {
-          const Packet& f = p.ring.front();
-          if (p.max_staleness && now - f.stamp().capture_time > *p.max_staleness) {
-            if (!p.stale_counted) {
-              ++p.stale;
-              p.stale_counted = true;
-              p.unread = false;  // counted once, as stale, not again as dropped
-            }
-          } else {
-            c.in[i] = f;
-            p.unread = false;
-          }
-        }
+        read_feedback(d, p, c.in[i], now);
         break;
     }
   }
   switch (item.kind) {
     case WorkItem::kTick:
-      c.stamp_ = Stamp{now, n.pending_tick_k, n.robot_id};
+      c.set_stamp(Stamp{now, n.pending_tick_k, n.def.robot_id});
       n.pending_tick = false;
       break;
     case WorkItem::kPort:
     case WorkItem::kSync:
-      c.stamp_ = c.in[item.port].stamp();
+      c.set_stamp(c.in[item.port].stamp());
       break;
     case WorkItem::kNone:
-      c.stamp_ = Stamp{now, 0, n.robot_id};
+      c.set_stamp(Stamp{now, 0, n.def.robot_id});
       break;
   }
-}
-
-bool Runtime::finish_process(NodeRt& n, const Status& st) {
-  Context& c = *n.ctx;
-  Status s = st;
-  if (s.ok() && !c.emit_error.empty()) s = InvalidArgument(c.emit_error);
-  c.emit_error.clear();
-  if (!s.ok()) {
-    ++n.errors;
-    c.out.clear();
-    NodeError e{n.name, n.type, c.stamp_, s};
-    const bool stop_run = n.on_error == ErrorPolicy::kStop;
-    Status stop_st = stop_run ? Status(s.code(), e.str()) : Status();
-    {
-      std::lock_guard<std::mutex> lk(status_m);
-      if (errors.size() < kMaxErrorsKept) errors.push_back(std::move(e));
-    }
-    if (stop_run) halt(std::move(stop_st));
-    return false;
-  }
-  if (c.dnr_)
-    ++n.dnr;
-  else
-    ++n.runs;
-  n.emitted += c.out.size();
-  return true;
-}
-
-void Runtime::halt(Status st) {
-  {
-    std::lock_guard<std::mutex> lk(status_m);
-    if (stop_status.ok()) stop_status = std::move(st);
-  }
-  halted.store(true);
-  stop_requested.store(true);
-  std::lock_guard<std::mutex> lk(run_m);
-  run_cv.notify_all();
 }
 
 }  // namespace mcdt::engine_detail

@@ -1,20 +1,20 @@
 // Realtime scheduler: named executors (thread pools), a timer thread for source ticks and
 // delayed emits, steady clock.
 //
-// Each node has a state under its mutex: idle, scheduled (a task for it is in its
+// Each node has a run state under its mutex: idle, scheduled (a task for it is in its
 // executor's queue) or running (one thread owns it). Only the owner calls process(), so a
 // node never runs concurrently with itself; packets that arrive meanwhile go into its
 // ports by policy, and the owner loops until no triggering work is left. A producer that
 // finds an idle consumer on its own executor runs it inline (bounded depth) instead of
 // posting it, so a hop costs a mutex and a virtual call, not a thread hand-off.
 //
-// `active` counts outstanding work: claimed nodes, pending delayed emits and ticking
+// `active_` counts outstanding work: claimed nodes, pending delayed emits and ticking
 // sources that have not ended. A claim is taken before the claimer's own unit is
-// released, so `active` reaches zero only when the graph is quiet.
+// released, so `active_` reaches zero only when the graph is quiet.
+
+#include "engine/realtime.hpp"
 
 #include <algorithm>
-
-#include "engine/engine_impl.hpp"
 
 namespace mcdt::engine_detail {
 
@@ -23,7 +23,7 @@ constexpr int kMaxInlineDepth = 32;
 constexpr auto kBlockWaitSlice = std::chrono::milliseconds(2);
 
 struct ThreadState {
-  const Runtime* rt = nullptr;
+  const RealtimeScheduler* scheduler = nullptr;
   int executor = -1;
   int depth = 0;
 };
@@ -34,60 +34,83 @@ std::chrono::steady_clock::time_point to_tp(TimeNs t) {
 }
 }  // namespace
 
-void Runtime::rt_release() {
-  if (active.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-    std::lock_guard<std::mutex> lk(run_m);
-    run_cv.notify_all();
+RealtimeScheduler::RealtimeScheduler(Dataflow& flow, ProgressReporter& progress, std::optional<TimeNs> duration)
+    : flow_(flow), status_(flow.status()), progress_(progress), duration_(duration), rt_(flow.size()) {
+  for (const ExecutorDef& d : flow.graph().executors()) {
+    auto ex = std::make_unique<Executor>();
+    ex->name = d.name;
+    ex->threads = d.threads;
+    executors_.push_back(std::move(ex));
   }
 }
 
-bool Runtime::rt_timer_push(TimerItem&& item) {
+void RealtimeScheduler::release() {
+  if (active_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+    std::lock_guard<std::mutex> lk(status_.wake_m);
+    status_.wake.notify_all();
+  }
+}
+
+bool RealtimeScheduler::timer_push(Event&& item) {
   bool front;
   {
-    std::lock_guard<std::mutex> lk(timer_m);
-    if (timer_stop) return false;  // shutting down: the caller drops it
-    item.seq = ++timer_seq;
-    timer_heap.push_back(std::move(item));
-    std::push_heap(timer_heap.begin(), timer_heap.end(), EventLater{});
-    front = timer_heap.front().seq == timer_seq;
+    std::lock_guard<std::mutex> lk(timer_m_);
+    if (timer_stop_) return false;  // shutting down: the caller drops it
+    item.seq = ++timer_seq_;
+    timer_heap_.push_back(std::move(item));
+    std::push_heap(timer_heap_.begin(), timer_heap_.end(), EventLater{});
+    front = timer_heap_.front().seq == timer_seq_;
   }
-  if (front) timer_cv.notify_one();
+  if (front) timer_cv_.notify_one();
   return true;
 }
 
-void Runtime::rt_start() {
-  rt_t0 = steady_now();
-  timer_heap.reserve(16 + nodes.size());
-  for (auto& np : nodes) {
-    NodeRt& n = *np;
-    if (!n.ticking) continue;
-    n.tick_hold = true;
-    active.fetch_add(1);
-    TimerItem it;
-    it.t = rt_t0 + tick_time(n.tick_offset, n.tick_hz, 0);
-    it.kind = TimerItem::kTick;
-    it.node = n.index;
+void RealtimeScheduler::start() {
+  t0_ = steady_now();
+  timer_heap_.reserve(16 + flow_.size());
+  for (std::uint32_t i = 0; i < flow_.size(); ++i) {
+    const NodeDef& d = flow_.node(i).def;
+    if (!d.ticking()) continue;
+    rt_[i].tick_hold = true;
+    active_.fetch_add(1);
+    Event it;
+    it.t = t0_ + tick_time(d.tick_offset, d.tick_hz, 0);
+    it.kind = Event::kTick;
+    it.node = i;
     it.k = 0;
-    (void)rt_timer_push(std::move(it));
+    (void)timer_push(std::move(it));
   }
-  for (std::uint32_t e = 0; e < executors.size(); ++e) {
-    Executor& ex = *executors[e];
-    for (int t = 0; t < ex.threads; ++t) ex.workers.emplace_back([this, e] { rt_worker(e); });
+  for (std::uint32_t e = 0; e < executors_.size(); ++e) {
+    Executor& ex = *executors_[e];
+    for (int t = 0; t < ex.threads; ++t) ex.workers.emplace_back([this, e] { worker(e); });
   }
-  timer_thread = std::thread([this] { rt_timer(); });
+  timer_thread_ = std::thread([this] { timer(); });
 
-  decltype(prestart_pushes) pending;
+  std::vector<PendingPush> pending;
   {
-    std::lock_guard<std::mutex> lk(inbox_m);
-    rt_threads_running = true;  // push() from now on delivers directly
-    pending.swap(prestart_pushes);
+    std::lock_guard<std::mutex> lk(push_m_);
+    threads_running_ = true;  // push() from now on delivers directly
+    pending.swap(prestart_);
   }
-  for (auto& p : pending) rt_deliver(*nodes[p.first], p.second.first, std::move(p.second.second), true);
+  for (auto& p : pending) deliver(flow_.node(p.node), p.port, std::move(p.packet), true);
 }
 
-void Runtime::rt_worker(std::uint32_t executor) {
+Status RealtimeScheduler::push(NodeState& n, std::uint32_t port, Packet packet, const std::string& where) {
+  {
+    std::lock_guard<std::mutex> lk(push_m_);
+    if (stopping_.load()) return FailedPrecondition("push('" + where + "'): the engine is stopping");
+    if (!threads_running_) {
+      prestart_.push_back(PendingPush{n.def.index, port, std::move(packet)});
+      return OkStatus();
+    }
+  }
+  deliver(n, port, std::move(packet), true);
+  return OkStatus();
+}
+
+void RealtimeScheduler::worker(std::uint32_t executor) {
   tl = ThreadState{this, static_cast<int>(executor), 0};
-  Executor& ex = *executors[executor];
+  Executor& ex = *executors_[executor];
   for (;;) {
     std::uint32_t node;
     {
@@ -96,282 +119,341 @@ void Runtime::rt_worker(std::uint32_t executor) {
       if (ex.q.empty()) return;  // stop and drained
       node = ex.q.pop();
     }
-    rt_exec_task(node);
+    exec_task(node);
   }
 }
 
-void Runtime::rt_post(NodeRt& n) {
-  Executor& ex = *executors[n.executor];
+void RealtimeScheduler::post(NodeState& n) {
+  Executor& ex = *executors_[n.def.executor];
   {
     std::lock_guard<std::mutex> lk(ex.m);
-    ex.q.push(n.index);
+    ex.q.push(n.def.index);
   }
   ex.cv.notify_one();
 }
 
-void Runtime::rt_exec_task(std::uint32_t idx) {
-  NodeRt& n = *nodes[idx];
+void RealtimeScheduler::exec_task(std::uint32_t idx) {
+  RtNode& r = rt_[idx];
   {
-    std::lock_guard<std::mutex> lk(n.m);
-    if (n.state != RtState::kScheduled) return;  // taken over by a blocked producer
-    n.state = RtState::kRunning;
+    std::lock_guard<std::mutex> lk(r.m);
+    if (r.state != RunState::kScheduled) return;  // taken over by a blocked producer
+    r.state = RunState::kRunning;
   }
-  rt_run_node(n);
+  run_node(flow_.node(idx));
 }
 
-void Runtime::rt_run_node(NodeRt& n) {
+void RealtimeScheduler::run_node(NodeState& n) {
+  RtNode& r = rt_[n.def.index];
   Context& c = *n.ctx;
   for (;;) {
     {
-      std::unique_lock<std::mutex> lk(n.m);
-      WorkItem item = halted.load(std::memory_order_relaxed) ? WorkItem{} : pick_work(n);
+      std::unique_lock<std::mutex> lk(r.m);
+      WorkItem item = status_.halted() ? WorkItem{} : flow_.pick_work(n, !stopping_.load(std::memory_order_relaxed));
       if (item.kind == WorkItem::kNone) {
-        n.state = RtState::kIdle;
-        if (n.blocked_waiters) n.space_cv.notify_all();
+        r.state = RunState::kIdle;
+        if (r.blocked_waiters) r.space_cv.notify_all();
         lk.unlock();
-        rt_release();
+        release();
         return;
       }
-      prepare_inputs(n, item, steady_now());
-      if (n.blocked_waiters) n.space_cv.notify_all();
+      flow_.prepare_inputs(n, item, steady_now());
+      if (r.blocked_waiters) r.space_cv.notify_all();
     }
     Status st = n.instance->process(c);
-    bool release_tick = false;
-    {
-      std::lock_guard<std::mutex> lk(n.m);
-      (void)finish_process(n, st);
-      if (c.eos_ && !n.ended) {
-        n.ended = true;
-        n.pending_tick = false;
-        if (n.tick_hold) {
-          n.tick_hold = false;
-          release_tick = true;
-        }
-      }
-    }
+    const bool release_tick = finish_run(n, r, st);
     c.release_inputs();
-    for (std::size_t i = 0; i < c.out.size(); ++i) {
-      OutItem& o = c.out[i];
-      if (o.delay > 0) {
-        active.fetch_add(1);
-        TimerItem it;
-        it.t = steady_now() + o.delay;
-        it.kind = TimerItem::kDeliverOut;
-        it.node = n.index;
-        it.port = o.port;
-        it.packet = std::move(o.packet);
-        if (!rt_timer_push(std::move(it))) rt_release();  // stopping: a delayed emit is dropped
-      } else {
-        rt_publish(n, o.port, std::move(o.packet));
-      }
-    }
-    c.out.clear();
-    if (release_tick) rt_release();
+    dispatch_outputs(n);
+    if (release_tick) release();
   }
 }
 
-void Runtime::rt_publish(NodeRt& producer, std::uint32_t port, Packet&& pkt) {
-  fan_out(producer, port, std::move(pkt), [this](NodeRt& c, std::uint32_t in, Packet&& p, bool may_trigger) {
-    rt_deliver(c, in, std::move(p), may_trigger);
+// Counts the run; returns whether the source just ended (its tick unit is released).
+bool RealtimeScheduler::finish_run(NodeState& n, RtNode& r, const Status& st) {
+  std::lock_guard<std::mutex> lk(r.m);
+  (void)flow_.finish_process(n, st);
+  if (!n.ctx->ended_stream() || n.ended) return false;
+  n.ended = true;
+  n.pending_tick = false;
+  if (!r.tick_hold) return false;
+  r.tick_hold = false;
+  return true;
+}
+
+void RealtimeScheduler::dispatch_outputs(NodeState& n) {
+  Context& c = *n.ctx;
+  for (std::size_t i = 0; i < c.out.size(); ++i) {
+    OutItem& o = c.out[i];
+    if (o.delay > 0) {
+      active_.fetch_add(1);
+      Event it;
+      it.t = steady_now() + o.delay;
+      it.kind = Event::kDeliverOut;
+      it.node = n.def.index;
+      it.port = o.port;
+      it.packet = std::move(o.packet);
+      if (!timer_push(std::move(it))) release();  // stopping: a delayed emit is dropped
+    } else {
+      publish(n, o.port, std::move(o.packet));
+    }
+  }
+  c.out.clear();
+}
+
+void RealtimeScheduler::publish(NodeState& producer, std::uint32_t port, Packet&& pkt) {
+  flow_.fan_out(producer, port, std::move(pkt), [this](NodeState& c, std::uint32_t in, Packet&& p, bool may_trigger) {
+    deliver(c, in, std::move(p), may_trigger);
   });
 }
 
-void Runtime::rt_deliver(NodeRt& n, std::uint32_t port, Packet&& pkt, bool can_trigger) {
-  InPort& p = n.inputs[port];
-  for (auto& s : p.subscribers) s(pkt);
-  const bool same_executor = tl.rt == this && tl.executor == static_cast<int>(n.executor);
-  std::unique_lock<std::mutex> lk(n.m);
-  if (p.kind == PortKind::kQueue && p.overflow == OverflowAction::kBlock) {
-    while (p.ring.full()) {
-      if (stopping.load() || halted.load()) {  // stop-aware: give up, count it
-        ++p.received;
-        ++p.dropped;
-        return;
+void RealtimeScheduler::deliver(NodeState& n, std::uint32_t port, Packet&& pkt, bool can_trigger) {
+  const InputDef& d = n.def.inputs[port];
+  RtNode& r = rt_[n.def.index];
+  for (auto& s : n.inputs[port].subscribers) s(pkt);
+  const bool same_executor = tl.scheduler == this && tl.executor == static_cast<int>(n.def.executor);
+  std::unique_lock<std::mutex> lk(r.m);
+  if (d.kind == PortKind::kQueue && d.overflow == OverflowAction::kBlock && !wait_for_space(n, port, lk)) return;
+  const bool trig = flow_.store_arrival(n, port, std::move(pkt)) && can_trigger;
+  if (!trig || r.state != RunState::kIdle || status_.halted()) return;
+  const bool run_inline = same_executor && tl.depth < kMaxInlineDepth;
+  r.state = run_inline ? RunState::kRunning : RunState::kScheduled;
+  active_.fetch_add(1);
+  lk.unlock();
+  if (run_inline) {
+    ++tl.depth;
+    run_node(n);
+    --tl.depth;
+  } else {
+    post(n);
+  }
+}
+
+bool RealtimeScheduler::wait_for_space(NodeState& n, std::uint32_t port, std::unique_lock<std::mutex>& lk) {
+  RtNode& r = rt_[n.def.index];
+  InputState& p = n.inputs[port];
+  const bool same_executor = tl.scheduler == this && tl.executor == static_cast<int>(n.def.executor);
+  while (p.ring.full()) {
+    if (stopping_.load() || status_.halted()) {  // stop-aware: give up, count it
+      ++p.received;
+      ++p.dropped;
+      return false;
+    }
+    if (same_executor && r.state != RunState::kRunning && tl.depth < kMaxInlineDepth) {
+      // The consumer is queued on our own executor (maybe behind us): run it here
+      // rather than wait for a thread that may be this one.
+      if (r.state == RunState::kIdle) active_.fetch_add(1);
+      r.state = RunState::kRunning;
+      lk.unlock();
+      ++tl.depth;
+      run_node(n);
+      --tl.depth;
+      lk.lock();
+      continue;
+    }
+    if (tl.scheduler == this && tl.executor >= 0 && tl.depth < kMaxInlineDepth) {
+      // Help our own executor while we wait: the task that frees this queue may be
+      // queued behind us (a consumer further down on another executor may be waiting
+      // for one of ours). Without this, two single-thread executors can deadlock.
+      Executor& ex = *executors_[static_cast<std::size_t>(tl.executor)];
+      std::uint32_t task = 0;
+      bool got = false;
+      {
+        std::lock_guard<std::mutex> el(ex.m);
+        if (!ex.q.empty()) {
+          task = ex.q.pop();
+          got = true;
+        }
       }
-      if (same_executor && n.state != RtState::kRunning && tl.depth < kMaxInlineDepth) {
-        // The consumer is queued on our own executor (maybe behind us): run it here
-        // rather than wait for a thread that may be this one.
-        if (n.state == RtState::kIdle) active.fetch_add(1);
-        n.state = RtState::kRunning;
+      if (got) {
         lk.unlock();
         ++tl.depth;
-        rt_run_node(n);
+        exec_task(task);
         --tl.depth;
         lk.lock();
         continue;
       }
-      if (tl.rt == this && tl.executor >= 0 && tl.depth < kMaxInlineDepth) {
-        // Help our own executor while we wait: the task that frees this queue may be
-        // queued behind us (a consumer further down on another executor may be waiting
-        // for one of ours). Without this, two single-thread executors can deadlock.
-        Executor& ex = *executors[static_cast<std::size_t>(tl.executor)];
-        std::uint32_t task = 0;
-        bool got = false;
-        {
-          std::lock_guard<std::mutex> el(ex.m);
-          if (!ex.q.empty()) {
-            task = ex.q.pop();
-            got = true;
-          }
-        }
-        if (got) {
-          lk.unlock();
-          ++tl.depth;
-          rt_exec_task(task);
-          --tl.depth;
-          lk.lock();
-          continue;
-        }
-      }
-      ++n.blocked_waiters;
-      n.space_cv.wait_for(lk, kBlockWaitSlice);
-      --n.blocked_waiters;
     }
+    ++r.blocked_waiters;
+    r.space_cv.wait_for(lk, kBlockWaitSlice);
+    --r.blocked_waiters;
   }
-  const bool trig = store_arrival(n, port, std::move(pkt)) && can_trigger;
-  if (!trig || n.state != RtState::kIdle || halted.load(std::memory_order_relaxed)) return;
-  const bool run_inline = same_executor && tl.depth < kMaxInlineDepth;
-  n.state = run_inline ? RtState::kRunning : RtState::kScheduled;
-  active.fetch_add(1);
-  lk.unlock();
-  if (run_inline) {
-    ++tl.depth;
-    rt_run_node(n);
-    --tl.depth;
-  } else {
-    rt_post(n);
-  }
+  return true;
 }
 
-void Runtime::rt_timer() {
-  std::unique_lock<std::mutex> lk(timer_m);
+void RealtimeScheduler::timer() {
+  std::unique_lock<std::mutex> lk(timer_m_);
   for (;;) {
-    if (timer_stop) return;
-    if (timer_heap.empty()) {
-      timer_cv.wait(lk);
+    if (timer_stop_) return;
+    if (timer_heap_.empty()) {
+      timer_cv_.wait(lk);
       continue;
     }
-    const TimeNs t = timer_heap.front().t;
+    const TimeNs t = timer_heap_.front().t;
     if (t > steady_now()) {
-      timer_cv.wait_until(lk, to_tp(t));
+      timer_cv_.wait_until(lk, to_tp(t));
       continue;
     }
-    std::pop_heap(timer_heap.begin(), timer_heap.end(), EventLater{});
-    TimerItem it = std::move(timer_heap.back());
-    timer_heap.pop_back();
+    std::pop_heap(timer_heap_.begin(), timer_heap_.end(), EventLater{});
+    Event it = std::move(timer_heap_.back());
+    timer_heap_.pop_back();
     lk.unlock();
-    NodeRt& n = *nodes[it.node];
-    if (it.kind == TimerItem::kDeliverOut) {
-      rt_publish(n, it.port, std::move(it.packet));
-      rt_release();
-      lk.lock();
-      continue;
+    if (it.kind == Event::kDeliverOut) {
+      publish(flow_.node(it.node), it.port, std::move(it.packet));
+      release();
+    } else {
+      fire_tick(std::move(it));
     }
-    bool claim = false, again = false;
-    {
-      std::lock_guard<std::mutex> nl(n.m);
-      if (!n.ended && !stopping.load()) {
-        n.pending_tick = true;  // a source still busy with the last tick: newest tick wins
-        n.pending_tick_k = it.k;
-        again = true;
-        if (n.state == RtState::kIdle) {
-          n.state = RtState::kScheduled;
-          active.fetch_add(1);
-          claim = true;
-        }
-      }
-    }
-    if (claim) rt_post(n);
     lk.lock();
-    if (again) {
-      it.t = rt_t0 + tick_time(n.tick_offset, n.tick_hz, it.k + 1);
-      it.k += 1;
-      it.seq = ++timer_seq;
-      timer_heap.push_back(std::move(it));
-      std::push_heap(timer_heap.begin(), timer_heap.end(), EventLater{});
-    }
   }
 }
 
-bool Runtime::rt_wait_until(std::optional<TimeNs> deadline) {
-  // Returns true when the graph went quiet or a stop was requested, false at the deadline.
-  std::unique_lock<std::mutex> lk(run_m);
+// A tick of a source: claims it when idle, and schedules the next tick (timer_m_ is not
+// held on entry).
+void RealtimeScheduler::fire_tick(Event&& it) {
+  NodeState& n = flow_.node(it.node);
+  RtNode& r = rt_[it.node];
+  bool claim = false, again = false;
+  {
+    std::lock_guard<std::mutex> nl(r.m);
+    if (!n.ended && !stopping_.load()) {
+      n.pending_tick = true;  // a source still busy with the last tick: newest tick wins
+      n.pending_tick_k = it.k;
+      again = true;
+      if (r.state == RunState::kIdle) {
+        r.state = RunState::kScheduled;
+        active_.fetch_add(1);
+        claim = true;
+      }
+    }
+  }
+  if (claim) post(n);
+  if (!again) return;
+  std::lock_guard<std::mutex> lk(timer_m_);
+  it.t = t0_ + tick_time(n.def.tick_offset, n.def.tick_hz, it.k + 1);
+  it.k += 1;
+  it.seq = ++timer_seq_;
+  timer_heap_.push_back(std::move(it));
+  std::push_heap(timer_heap_.begin(), timer_heap_.end(), EventLater{});
+}
+
+void RealtimeScheduler::run_until(TimeNs t) {
+  const TimeNs deadline = t0_ + t;
+  while (!status_.stop_requested() && steady_now() < deadline) {
+    std::unique_lock<std::mutex> lk(status_.wake_m);
+    status_.wake.wait_until(lk, to_tp(std::min(deadline, steady_now() + 100'000'000)));
+  }
+}
+
+void RealtimeScheduler::run(std::optional<TimeNs> duration) {
+  std::optional<TimeNs> deadline;
+  if (duration) deadline = t0_ + *duration;
+  (void)wait_until(deadline);
+}
+
+bool RealtimeScheduler::wait_until(std::optional<TimeNs> deadline) {
+  std::unique_lock<std::mutex> lk(status_.wake_m);
   for (;;) {
-    if (stop_requested.load() || active.load() == 0) return true;
+    if (status_.stop_requested() || active_.load() == 0) return true;
     const TimeNs now = steady_now();
     if (deadline && now >= *deadline) return false;
     TimeNs wake = now + 100'000'000;  // re-check every 100 ms regardless
-    if (progress_cb) {
-      const auto since = std::chrono::steady_clock::now() - last_progress;
-      const TimeNs due = static_cast<TimeNs>(progress_every * 1e9) -
+    if (progress_.callback) {
+      const auto since = std::chrono::steady_clock::now() - progress_.last;
+      const TimeNs due = static_cast<TimeNs>(progress_.every * 1e9) -
                          std::chrono::duration_cast<std::chrono::nanoseconds>(since).count();
       if (due <= 0) {
-        last_progress = std::chrono::steady_clock::now();
-        Progress pr{now - rt_t0, spec.duration,
-                    std::chrono::duration<double>(last_progress - wall_start).count()};
-        lk.unlock();
-        progress_cb(pr);
-        lk.lock();
+        report_progress(lk, now);
         continue;
       }
       wake = std::min(wake, now + due);
     }
     if (deadline) wake = std::min(wake, *deadline);
-    run_cv.wait_until(lk, to_tp(wake));
+    status_.wake.wait_until(lk, to_tp(wake));
   }
 }
 
-void Runtime::rt_shutdown() {
-  if (!rt_threads_running) return;
-  stopping.store(true);
-  // 1. stop sources: no more ticks, pending delayed emits are discarded
+void RealtimeScheduler::report_progress(std::unique_lock<std::mutex>& lk, TimeNs now) {
+  progress_.last = std::chrono::steady_clock::now();
+  Progress pr{now - t0_, duration_, progress_.elapsed(progress_.last)};
+  lk.unlock();
+  progress_.callback(pr);
+  lk.lock();
+}
+
+// 1. stop sources: no more ticks, pending delayed emits are discarded.
+void RealtimeScheduler::stop_timer() {
   {
-    std::lock_guard<std::mutex> lk(timer_m);
-    timer_stop = true;
+    std::lock_guard<std::mutex> lk(timer_m_);
+    timer_stop_ = true;
   }
-  timer_cv.notify_all();
-  if (timer_thread.joinable()) timer_thread.join();
+  timer_cv_.notify_all();
+  if (timer_thread_.joinable()) timer_thread_.join();
   std::size_t discarded = 0;
   {
-    std::lock_guard<std::mutex> lk(timer_m);
-    for (auto& it : timer_heap)
-      if (it.kind == TimerItem::kDeliverOut) ++discarded;
-    timer_heap.clear();
+    std::lock_guard<std::mutex> lk(timer_m_);
+    for (auto& it : timer_heap_)
+      if (it.kind == Event::kDeliverOut) ++discarded;
+    timer_heap_.clear();
   }
-  for (std::size_t i = 0; i < discarded; ++i) rt_release();
-  for (auto& np : nodes) {
-    NodeRt& n = *np;
+  for (std::size_t i = 0; i < discarded; ++i) release();
+  for (std::uint32_t i = 0; i < flow_.size(); ++i) {
+    RtNode& r = rt_[i];
     bool rel = false;
     {
-      std::lock_guard<std::mutex> lk(n.m);
-      n.pending_tick = false;
-      if (n.tick_hold) {
-        n.tick_hold = false;
+      std::lock_guard<std::mutex> lk(r.m);
+      flow_.node(i).pending_tick = false;
+      if (r.tick_hold) {
+        r.tick_hold = false;
         rel = true;
       }
-      n.space_cv.notify_all();  // blocked producers notice `stopping`
+      r.space_cv.notify_all();  // blocked producers notice `stopping_`
     }
-    if (rel) rt_release();
+    if (rel) release();
   }
-  // 2. drain: queued and in-flight runs finish (no new ticks)
+}
+
+// 2. drain: queued and in-flight runs finish (no new ticks); 3. join the threads.
+void RealtimeScheduler::drain_and_join() {
   {
-    std::unique_lock<std::mutex> lk(run_m);
-    while (active.load() > 0) run_cv.wait_for(lk, std::chrono::milliseconds(50));
+    std::unique_lock<std::mutex> lk(status_.wake_m);
+    while (active_.load() > 0) status_.wake.wait_for(lk, std::chrono::milliseconds(50));
   }
-  // 3. join threads
-  for (auto& ex : executors) {
+  for (auto& ex : executors_) {
     {
       std::lock_guard<std::mutex> lk(ex->m);
       ex->stop = true;
     }
     ex->cv.notify_all();
   }
-  for (auto& ex : executors)
+  for (auto& ex : executors_)
     for (auto& t : ex->workers)
       if (t.joinable()) t.join();
-  for (auto& ex : executors) ex->workers.clear();
-  std::lock_guard<std::mutex> lk(inbox_m);
-  rt_threads_running = false;
+  for (auto& ex : executors_) ex->workers.clear();
+}
+
+void RealtimeScheduler::shutdown() {
+  {
+    std::lock_guard<std::mutex> lk(push_m_);
+    if (!threads_running_) return;
+  }
+  stopping_.store(true);
+  stop_timer();
+  drain_and_join();
+  std::lock_guard<std::mutex> lk(push_m_);
+  threads_running_ = false;
+}
+
+void RealtimeScheduler::release_packets() {
+  {
+    std::lock_guard<std::mutex> lk(timer_m_);
+    timer_heap_.clear();
+  }
+  std::lock_guard<std::mutex> lk(push_m_);
+  prestart_.clear();
+}
+
+std::unique_ptr<Scheduler> make_realtime_scheduler(Dataflow& flow, ProgressReporter& progress,
+                                                   std::optional<TimeNs> duration) {
+  return std::make_unique<RealtimeScheduler>(flow, progress, duration);
 }
 
 }  // namespace mcdt::engine_detail

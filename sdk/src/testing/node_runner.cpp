@@ -94,7 +94,7 @@ Status NodeRunner::process(bool tick) {
   if (!opened_) throw std::logic_error("NodeRunner::process: open() the node first (or open failed)");
   if (closed_) throw std::logic_error("NodeRunner::process: the node is closed");
   last_run_.clear();
-  emit_errors_.clear();
+  misuse_.clear();
   last_did_not_run_ = false;
   last_reason_.clear();
   service_time_.reset();
@@ -109,10 +109,10 @@ Status NodeRunner::process(bool tick) {
   Status st = node_->process(*this);
   if (!tick && !trigger_.empty()) inputs_.erase(trigger_);
   if (!st.ok()) return st;
-  if (!emit_errors_.empty()) {
+  if (!misuse_.empty()) {
     std::string all;
-    for (const auto& e : emit_errors_) all += (all.empty() ? "" : "; ") + e;
-    return InvalidArgument(all);
+    for (const auto& e : misuse_) all += (all.empty() ? "" : "; ") + e;
+    return InvalidArgument("node '" + context_.node_name + "' (" + descriptor_.type_name() + "): " + all);
   }
   return st;
 }
@@ -122,28 +122,35 @@ void NodeRunner::close() {
   closed_ = true;
 }
 
-const Packet& NodeRunner::input_ref(const std::string& port) const {
+const Packet& NodeRunner::input_ref(std::string_view port) const {
+  const std::string name(port);
+  if (!descriptor_.find_input(name)) {
+    std::string names;
+    for (const auto& i : descriptor_.inputs()) names += (names.empty() ? "" : ", ") + i.name;
+    misuse_.push_back("read undeclared input port '" + name + "' (inputs: " + (names.empty() ? "none" : names) + ")");
+    return kEmptyPacket;
+  }
   auto it = inputs_.find(port);
   return it == inputs_.end() ? kEmptyPacket : it->second;
 }
 
-void NodeRunner::emit_packet(const std::string& port, Packet packet) {
+void NodeRunner::emit_packet(std::string_view port_view, Packet packet) {
+  const std::string port(port_view);
   const PortSpec* spec = descriptor_.find_output(port);
   if (!spec) {
-    emit_errors_.push_back("emitted on undeclared output port '" + port + "'");
+    misuse_.push_back("emitted on undeclared output port '" + port + "'");
     return;
   }
   if (packet.type().id() != spec->type_id) {
-    emit_errors_.push_back("output '" + port + "' declared " + spec->type_id + ", emitted " +
-                           packet.type().id());
+    misuse_.push_back("output '" + port + "' declared " + spec->type_id + ", emitted " + packet.type().id());
     return;
   }
   outputs_[port].push_back(packet);
   last_run_[port].push_back(std::move(packet));
 }
 
-void NodeRunner::emit_packet_after(const std::string& port, Packet packet, TimeNs delay) {
-  delays_[port].push_back(delay);
+void NodeRunner::emit_packet_after(std::string_view port, Packet packet, TimeNs delay) {
+  delays_[std::string(port)].push_back(delay);
   emit_packet(port, std::move(packet));
 }
 

@@ -13,23 +13,28 @@
 /// other port keeps its packet until it is replaced or cleared ("latest"). A port that
 /// has never been set reads as empty, as an unconnected optional input would.
 ///
+/// Ports are named by the node's typed port constants (port.hpp) or by strings.
+///
 /// \code
 ///   #include <mcdt/testing/node_runner.hpp>
 ///
-///   auto r = mcdt::testing::NodeRunner::create<mcdt::demo::Gain>();
+///   using mcdt::demo::Gain;
+///   auto r = mcdt::testing::NodeRunner::create<Gain>();
 ///   ASSERT_TRUE(r.open({{"gain", 2.0}}).ok());          // other params: declared defaults
-///   r.set_input("in", mcdt::Scalar{1.5}, mcdt::Stamp{mcdt::from_seconds(1.0), 7, 1});
+///   r.set_input(Gain::kIn, mcdt::Scalar{1.5}, mcdt::Stamp{mcdt::from_seconds(1.0), 7, 1});
 ///   ASSERT_TRUE(r.process().ok());
-///   const mcdt::Scalar* out = r.last<mcdt::Scalar>("out");   // emitted in this run
+///   const mcdt::Scalar* out = r.last(Gain::kOut);       // emitted in this run
 ///   EXPECT_EQ(out->value, 3.0);
-///   EXPECT_EQ(r.outputs("out").back().stamp().sequence, 7u);  // outputs keep the stamp
+///   EXPECT_EQ(r.outputs(Gain::kOut).back().stamp().sequence, 7u);  // outputs keep the stamp
 ///   EXPECT_FALSE(r.last_did_not_run());
 ///   r.node<mcdt::demo::Gain>();        // the node object itself, for its own accessors
 /// \endcode
 ///
 /// Misuse by the test (unknown port, wrong payload type, process() before open()) throws
 /// std::invalid_argument / std::logic_error with a message naming the port and the
-/// expected type: a test helper should fail loudly.
+/// expected type: a test helper should fail loudly. Misuse by the node (reading or
+/// emitting on an undeclared port, a payload of the wrong type) makes process() return
+/// InvalidArgument naming the node and the port, as the engine does.
 
 #include <cstdint>
 #include <map>
@@ -38,6 +43,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -45,6 +51,7 @@
 #include "mcdt/node.hpp"
 #include "mcdt/packet.hpp"
 #include "mcdt/params.hpp"
+#include "mcdt/port.hpp"
 #include "mcdt/stamp.hpp"
 #include "mcdt/status.hpp"
 
@@ -84,11 +91,23 @@ class NodeRunner final : public ProcessContext {
   void set_input(const std::string& port, T value, const Stamp& stamp = {}) {
     set_input_packet(port, make_packet(std::move(value), stamp));
   }
+  template <class T>
+  void set_input(const Input<T>& port, detail::NonDeducedT<T> value, const Stamp& stamp = {}) {
+    set_input_packet(std::string(port.name()), make_packet(std::move(value), stamp));
+  }
   void clear_input(const std::string& port);
+  template <class T>
+  void clear_input(const Input<T>& port) {
+    clear_input(std::string(port.name()));
+  }
   void clear_inputs();
   /// The port consumed by each run and whose stamp is the run's stamp() (default: the
   /// first declared input).
   void set_trigger(const std::string& port);
+  template <class T>
+  void set_trigger(const Input<T>& port) {
+    set_trigger(std::string(port.name()));
+  }
 
   // ---- clock --------------------------------------------------------------------------
   /// now() for the next runs. Until set, now() is the trigger packet's capture time.
@@ -106,6 +125,10 @@ class NodeRunner final : public ProcessContext {
   // ---- results --------------------------------------------------------------------------
   /// Every packet emitted on `port` since open() or the last clear_outputs().
   const std::vector<Packet>& outputs(const std::string& port) const;
+  template <class T>
+  const std::vector<Packet>& outputs(const Output<T>& port) const {
+    return outputs(std::string(port.name()));
+  }
   /// Returns and forgets the packets emitted on `port`.
   std::vector<Packet> take_outputs(const std::string& port);
   void clear_outputs();
@@ -116,8 +139,16 @@ class NodeRunner final : public ProcessContext {
     if (it == last_run_.end() || it->second.empty()) return nullptr;
     return it->second.back().template get<T>();
   }
+  template <class T>
+  const T* last(const Output<T>& port) const {
+    return last<T>(std::string(port.name()));
+  }
   /// Number of packets emitted on `port` during the last run.
   std::size_t emitted_last_run(const std::string& port) const;
+  template <class T>
+  std::size_t emitted_last_run(const Output<T>& port) const {
+    return emitted_last_run(std::string(port.name()));
+  }
   /// Delays of packets sent with emit_packet_after, per port, in order.
   const std::vector<TimeNs>& emit_delays(const std::string& port) const;
 
@@ -145,16 +176,16 @@ class NodeRunner final : public ProcessContext {
   TimeNs now() const override;
   const Stamp& stamp() const override { return stamp_; }
   bool is_tick() const override { return tick_; }
-  Packet input(const std::string& port) const override { return input_ref(port); }
-  void emit_packet(const std::string& port, Packet packet) override;
-  void emit_packet_after(const std::string& port, Packet packet, TimeNs delay) override;
+  Packet input(std::string_view port) const override { return input_ref(port); }
+  void emit_packet(std::string_view port, Packet packet) override;
+  void emit_packet_after(std::string_view port, Packet packet, TimeNs delay) override;
   Status did_not_run(const std::string& reason) override;
   void set_service_time(TimeNs t) override { service_time_ = t; }
   void end_of_stream() override { ended_ = true; }
   std::mt19937_64& rng() override { return rng_; }
 
  protected:
-  const Packet& input_ref(const std::string& port) const override;
+  const Packet& input_ref(std::string_view port) const override;
 
  private:
   const PortSpec& input_spec(const std::string& port) const;
@@ -165,11 +196,11 @@ class NodeRunner final : public ProcessContext {
   NodeContext context_;
   bool opened_ = false, closed_ = false;
   std::string trigger_;
-  std::map<std::string, Packet> inputs_;
-  std::map<std::string, std::vector<Packet>> outputs_;
-  std::map<std::string, std::vector<Packet>> last_run_;
-  std::map<std::string, std::vector<TimeNs>> delays_;
-  std::vector<std::string> emit_errors_;
+  std::map<std::string, Packet, std::less<>> inputs_;
+  std::map<std::string, std::vector<Packet>, std::less<>> outputs_;
+  std::map<std::string, std::vector<Packet>, std::less<>> last_run_;
+  std::map<std::string, std::vector<TimeNs>, std::less<>> delays_;
+  mutable std::vector<std::string> misuse_;  ///< the node's misuse in this run
   std::optional<TimeNs> now_;
   Stamp stamp_{};
   bool tick_ = false;
