@@ -14,8 +14,9 @@ namespace mcdt::engine_detail {
 
 enum class RunState : std::uint8_t { kIdle, kScheduled, kRunning };
 
-/// This scheduler's state of one node; `m` also guards the node's NodeState.
-struct RtNode {
+/// This scheduler's state of one node; `m` also guards the node's NodeState. One cache
+/// line each: neighbouring nodes' mutexes are taken by different threads.
+struct alignas(64) RtNode {
   std::mutex m;
   std::condition_variable space_cv;  ///< a full block queue got space
   RunState state = RunState::kIdle;
@@ -84,8 +85,8 @@ class RealtimeScheduler final : public Scheduler {
   TimeNs t0_ = 0;  ///< steady time of start()
   /// Outstanding work: claimed nodes, pending delayed emits, ticking sources that have not
   /// ended. Zero only when the graph is quiet.
-  std::atomic<std::int64_t> active_{0};
-  std::atomic<bool> stopping_{false};
+  alignas(64) std::atomic<std::int64_t> active_{0};
+  alignas(64) std::atomic<bool> stopping_{false};
   std::mutex timer_m_;
   std::condition_variable timer_cv_;
   std::vector<Event> timer_heap_;
