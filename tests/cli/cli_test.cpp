@@ -68,6 +68,18 @@ TEST(Cli, RunGoodFile) {
   EXPECT_TRUE(contains(r.out, "deterministic mode")) << r.out;
 }
 
+// The printer ticks at 0, 0.1, ..., 0.9 s; the first value reaches it at 0.35 s, so the
+// ticks at 0-0.3 s have no input (4 did-not-run, 6 runs).
+TEST(Cli, RunVerboseShowsDidNotRunReasons) {
+  CliRun r = mcdt("-v run " + demo() + data("reasons.yaml"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(contains(r.out, "did-not-run reasons (most frequent first):")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  printer (4): no input x4")) << r.out;
+  CliRun quiet = mcdt("run " + demo() + data("reasons.yaml"));
+  EXPECT_EQ(quiet.code, 0) << quiet.out;
+  EXPECT_FALSE(contains(quiet.out, "did-not-run reasons")) << quiet.out;  // only with -v
+}
+
 TEST(Cli, RunOverridesDurationAndSeed) {
   CliRun r = mcdt("run " + demo() + data("ok.yaml") + " --duration 0.25 --seed 9 --mode deterministic");
   EXPECT_EQ(r.code, 0) << r.out;

@@ -60,14 +60,10 @@ struct Lookup {
   int output = -1;
 };
 
-std::vector<std::string> names_of(const std::vector<InputDef>& v) {
+template <class Defs>
+std::vector<std::string> names_of(const Defs& defs) {
   std::vector<std::string> out;
-  for (const auto& p : v) out.push_back(p.name);
-  return out;
-}
-std::vector<std::string> names_of(const std::vector<OutputDef>& v) {
-  std::vector<std::string> out;
-  for (const auto& p : v) out.push_back(p.name);
+  for (const auto& d : defs) out.push_back(d.name);
   return out;
 }
 
@@ -90,10 +86,8 @@ Status find_port(const Graph& g, const std::string& node_port, Lookup& out) {
   const std::string_view port(node_port.data() + dot + 1, node_port.size() - dot - 1);
   out.node = g.find_node(node);
   if (out.node < 0) {
-    std::vector<std::string> names;
-    for (const auto& n : g.nodes()) names.push_back(n.name);
     return NotFound("unknown node '" + std::string(node) + "' in '" + node_port + "'" +
-                    did_you_mean_hint(std::string(node), names));
+                    did_you_mean_hint(std::string(node), names_of(g.nodes())));
   }
   const NodeDef& n = g.node(static_cast<std::uint32_t>(out.node));
   out.output = n.find_output(port);
