@@ -15,12 +15,20 @@
 //       track: tracker.track
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
 
 class NoBiasNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<WorldMeasurements> kMeasurements{"measurements"};
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<Track> kReference{"reference"};
+  static constexpr Output<BiasEstimate> kBias{"bias"};
   static NodeDescriptor describe();
   Status process(ProcessContext& ctx) override;
 };

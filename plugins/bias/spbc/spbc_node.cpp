@@ -28,14 +28,12 @@ NodeDescriptor SpbcNode::describe() {
                         "Self-pose (position) bias correction: a Kalman filter on this robot's position offset, "
                         "observed as own measurement minus a reference track of the other robots' measurements "
                         "(or, without one, minus the fused track).")
-      .input<WorldMeasurements>("measurements", "this robot's own measurements (trigger; wire accept: own)")
-      .optional_input<Track>("track",
-                             "the fused track (latest); biased toward zero by the own-measurement share - "
-                             "used only without a reference")
-      .optional_input<Track>("reference",
-                             "a track built WITHOUT this robot's measurements (latest), e.g. a tracker fed by "
-                             "the others' measurements only: an independent residual")
-      .output<BiasEstimate>("bias", "position offset o and covariance; corrected = reported - o")
+      .input(kMeasurements, "this robot's own measurements (trigger; wire accept: own)")
+      .optional_input(kTrack, "the fused track (latest); biased toward zero by the own-measurement share - "
+                              "used only without a reference")
+      .optional_input(kReference, "a track built WITHOUT this robot's measurements (latest), e.g. a tracker fed by "
+                                  "the others' measurements only: an independent residual")
+      .output(kBias, "position offset o and covariance; corrected = reported - o")
       .param(param_double("decay_time_s", 30.0, 0.1, 1e9, "the offset decays to 10 % in this time without updates, s"))
       .param(list3("process_noise", {0.02, 0.02, 0.02}, 0.0, "offset variance added per second (x, y, z), m^2/s"))
       .param(list3("initial_variance", {1.0, 1.0, 3.0}, 1e-9, "initial offset variances (x, y, z), m^2"))
@@ -88,7 +86,7 @@ Status SpbcNode::open(const Params& p, const NodeContext& context) {
 }
 
 Status SpbcNode::process(ProcessContext& ctx) {
-  const WorldMeasurements* wm = ctx.get<WorldMeasurements>("measurements");
+  const WorldMeasurements* wm = ctx.get(kMeasurements);
   if (!wm) return ctx.did_not_run("spbc: no measurements packet on this run");
   if (robot_id_ != 0 && wm->robot_id != robot_id_) {
     ++stats_.foreign;
@@ -106,11 +104,11 @@ Status SpbcNode::process(ProcessContext& ctx) {
   const double t = seconds(capture - epoch_);
   MCDT_RETURN_IF_ERROR(filter_.predict(t).with_context("spbc"));
 
-  const Track* reference = ctx.get<Track>("reference");
+  const Track* reference = ctx.get(kReference);
   if (reference) seen_reference_ = true;
   const bool use_reference =
       residual_ == Residual::kReference || (residual_ == Residual::kAuto && seen_reference_);
-  const Track* track = use_reference ? reference : ctx.get<Track>("track");
+  const Track* track = use_reference ? reference : ctx.get(kTrack);
   const char* which = use_reference ? "reference" : "track";
   const Eigen::Vector3d applied = corrected_ ? published_ : Eigen::Vector3d::Zero();
   if (wm->measurements.empty()) {
@@ -186,7 +184,7 @@ Status SpbcNode::process(ProcessContext& ctx) {
   out.offset = filter_.offset();
   out.covariance = filter_.covariance();
   published_ = out.offset;
-  ctx.emit("bias", out);
+  ctx.emit(kBias, out);
   return OkStatus();
 }
 

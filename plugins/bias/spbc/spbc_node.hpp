@@ -65,6 +65,7 @@
 #include <mcdt/estimation/chi_square.hpp>
 #include <mcdt/estimation/decelerating_model.hpp>
 #include <mcdt/estimation/pose_bias.hpp>
+#include <mcdt/messages/command.hpp>
 #include <mcdt/messages/track.hpp>
 #include <mcdt/messages/world_measurement.hpp>
 #include <mcdt/node.hpp>
@@ -94,6 +95,11 @@ class SpbcNode : public Node {
   };
   enum class Residual { kAuto, kReference, kTrack };
 
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<WorldMeasurements> kMeasurements{"measurements"};
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<Track> kReference{"reference"};
+  static constexpr Output<BiasEstimate> kBias{"bias"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

@@ -18,10 +18,10 @@ Eigen::Vector3d saturate(const Eigen::Vector3d& v, double max_norm) {
 NodeDescriptor FormationNode::describe() {
   return NodeDescriptor("formation", NodeKind::kController,
                         "Holds distance and altitude to the tracked person, faces it, avoids teammates.")
-      .input<Track>("track", "fused person estimate")
-      .input<PoseWithCovariance>("pose", "own self-pose")
-      .optional_input<PoseWithCovariance>("teammates", "other robots' self-poses, by stamp.robot_id")
-      .output<ControlCommand>("command", "world velocity and yaw rate, stamped with this robot's id")
+      .input(kTrack, "fused person estimate")
+      .input(kPose, "own self-pose")
+      .optional_input(kTeammates, "other robots' self-poses, by stamp.robot_id")
+      .output(kCommand, "world velocity and yaw rate, stamped with this robot's id")
       .param(param_double("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
       .param(param_double("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
       .param(param_double("gain", 0.5, 0.0, 10.0, "proportional gain position error -> velocity, 1/s"))
@@ -51,13 +51,13 @@ Status FormationNode::open(const Params& p, const NodeContext& context) {
 
 Status FormationNode::process(ProcessContext& ctx) {
   // The newest teammate pose (any robot); over successive runs every teammate is seen.
-  if (const Packet mate = ctx.input("teammates")) {
+  if (const Packet mate = ctx.input(kTeammates)) {
     const auto* p = mate.get<PoseWithCovariance>();
     if (p && mate.stamp().robot_id != robot_id_ && p->pose.position.allFinite())
       teammates_[mate.stamp().robot_id] = p->pose.position;
   }
-  const Track* track = ctx.get<Track>("track");
-  const PoseWithCovariance* pose = ctx.get<PoseWithCovariance>("pose");
+  const Track* track = ctx.get(kTrack);
+  const PoseWithCovariance* pose = ctx.get(kPose);
   if (!track || !pose) return ctx.did_not_run("waiting for track and pose");
   if (!track->state.allFinite() || !pose->pose.position.allFinite())
     return InvalidArgument("non-finite track or pose");
@@ -84,7 +84,7 @@ Status FormationNode::process(ProcessContext& ctx) {
     if (dist < avoid_radius_ && dist > 1e-6) repulsion += avoid_gain_ * (avoid_radius_ - dist) * d / dist;
   }
   cmd.velocity += saturate(repulsion, avoid_max_);
-  ctx.emit("command", cmd, Stamp{ctx.stamp().capture_time, ctx.stamp().sequence, robot_id_});
+  ctx.emit(kCommand, cmd, Stamp{ctx.stamp().capture_time, ctx.stamp().sequence, robot_id_});
   return OkStatus();
 }
 

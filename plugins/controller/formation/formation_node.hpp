@@ -5,6 +5,9 @@
 #include <Eigen/Core>
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::control {
@@ -27,6 +30,11 @@ namespace mcdt::control {
 ///       teammates: {from: rx_pose.out, policy: queue, size: 16}
 class FormationNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<PoseWithCovariance> kPose{"pose"};
+  static constexpr Input<PoseWithCovariance> kTeammates{"teammates"};
+  static constexpr Output<ControlCommand> kCommand{"command"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

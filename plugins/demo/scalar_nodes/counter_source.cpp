@@ -7,7 +7,7 @@ namespace mcdt::demo {
 NodeDescriptor CounterSource::describe() {
   return NodeDescriptor("counter_source", NodeKind::kSource,
                         "Emits an arithmetic sequence on every clock tick (set tick_hz on the node).")
-      .output<Scalar>("out", "the next value of the sequence")
+      .output(kOut, "the next value of the sequence")
       .param({"start", ParamType::kDouble, 0.0, -1e12, 1e12, {}, {}, "first value"})
       .param({"step", ParamType::kDouble, 1.0, -1e12, 1e12, {}, {}, "increment per tick"})
       .param({"count", ParamType::kInt, std::int64_t{0}, 0.0, 1e12, {}, {},
@@ -28,7 +28,7 @@ Status CounterSource::process(ProcessContext& ctx) {
     ctx.end_of_stream();
     return ctx.did_not_run("sequence finished");
   }
-  ctx.emit("out", Scalar{next_});
+  ctx.emit(kOut, Scalar{next_});
   next_ += step_;
   if (!unbounded_ && remaining_ == 0) ctx.end_of_stream();
   return OkStatus();

@@ -8,8 +8,8 @@ namespace mcdt::demo {
 
 NodeDescriptor Gain::describe() {
   return NodeDescriptor("gain", NodeKind::kFilter, "Scales a scalar: out = gain * in + offset.")
-      .input<Scalar>("in", "value to scale")
-      .output<Scalar>("out", "scaled value, same stamp as the input")
+      .input(kIn, "value to scale")
+      .output(kOut, "scaled value, same stamp as the input")
       .param({"gain", ParamType::kDouble, 1.0, -1e9, 1e9, {}, {}, "multiplier (unitless)"})
       .param({"offset", ParamType::kDouble, 0.0, -1e12, 1e12, {}, {}, "added after scaling"});
 }
@@ -21,11 +21,11 @@ Status Gain::open(const Params& params, const NodeContext&) {
 }
 
 Status Gain::process(ProcessContext& ctx) {
-  const Scalar* in = ctx.get<Scalar>("in");
+  const Scalar* in = ctx.get(kIn);
   if (!in) return ctx.did_not_run("no input");
   if (!std::isfinite(in->value))
     return InvalidArgument("input value is not finite (" + std::to_string(in->value) + ")");
-  ctx.emit("out", Scalar{gain_ * in->value + offset_});
+  ctx.emit(kOut, Scalar{gain_ * in->value + offset_});
   return OkStatus();
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/scalar.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::demo {
@@ -18,6 +19,8 @@ namespace mcdt::demo {
 ///     params: {start: 0, step: 1, count: 100}
 class CounterSource : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Output<Scalar> kOut{"out"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;
@@ -37,6 +40,9 @@ class CounterSource : public Node {
 ///     inputs: {in: ticker.out}
 class Gain : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Scalar> kIn{"in"};
+  static constexpr Output<Scalar> kOut{"out"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;
@@ -54,6 +60,8 @@ class Gain : public Node {
 ///     inputs: {in: gain.out}
 class ScalarPrinter : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Scalar> kIn{"in"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

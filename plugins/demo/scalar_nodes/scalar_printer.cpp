@@ -7,7 +7,7 @@ namespace mcdt::demo {
 NodeDescriptor ScalarPrinter::describe() {
   return NodeDescriptor("scalar_printer", NodeKind::kSink,
                         "Prints each value with its capture time; prints count and sum at close.")
-      .input<Scalar>("in", "values to print")
+      .input(kIn, "values to print")
       .param({"quiet", ParamType::kBool, false, {}, {}, {}, {}, "only print the final count and sum"});
 }
 
@@ -18,7 +18,7 @@ Status ScalarPrinter::open(const Params& params, const NodeContext& context) {
 }
 
 Status ScalarPrinter::process(ProcessContext& ctx) {
-  const Scalar* in = ctx.get<Scalar>("in");
+  const Scalar* in = ctx.get(kIn);
   if (!in) return ctx.did_not_run("no input");
   ++count_;
   sum_ += in->value;

@@ -14,9 +14,9 @@ NodeDescriptor SimSsdNode::describe() {
   return NodeDescriptor("sim_ssd", NodeKind::kDetector,
                         "Simulated SSD300 person detector: ground-truth box, ROI-relative edge noise, "
                         "size-dependent detection chance, truncation by the ROI, false positives.")
-      .input<SimulatedView>("view", "what the camera sees (true person box)")
-      .optional_input<RegionOfInterest>("roi", "where to look; the whole image when absent")
-      .output<Detections>("detections", "boxes in full-image pixels, with the ROI used")
+      .input(kView, "what the camera sees (true person box)")
+      .optional_input(kRoi, "where to look; the whole image when absent")
+      .output(kDetections, "boxes in full-image pixels, with the ROI used")
       .param(param_double("rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance / ROI height^2 (paper Table I)"))
       .param(param_double("rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance / ROI height^2"))
       .param(param_double("rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance / ROI width^2"))
@@ -53,13 +53,13 @@ double SimSsdNode::detection_chance(double h) const {
 }
 
 Status SimSsdNode::process(ProcessContext& ctx) {
-  const SimulatedView* view = ctx.get<SimulatedView>("view");
+  const SimulatedView* view = ctx.get(kView);
   if (!view) return ctx.did_not_run("no view");
   Detections out;
   out.image_width = view->image_width;
   out.image_height = view->image_height;
   RegionOfInterest roi{0, 0, double(view->image_width), double(view->image_height), RegionOfInterest::Origin::kFullFrame};
-  if (const auto* r = ctx.get<RegionOfInterest>("roi"); r && !r->empty()) roi = *r;
+  if (const auto* r = ctx.get(kRoi); r && !r->empty()) roi = *r;
   const double L = std::max(0.0, roi.x), T = std::max(0.0, roi.y);
   const double R = std::min<double>(view->image_width, roi.x + roi.width);
   const double B = std::min<double>(view->image_height, roi.y + roi.height);
@@ -106,7 +106,7 @@ Status SimSsdNode::process(ProcessContext& ctx) {
     b.class_id = 15;
     out.boxes.push_back(b);
   }
-  ctx.emit("detections", std::move(out));
+  ctx.emit(kDetections, std::move(out));
   return OkStatus();
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/detections.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/sim.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::sim {
@@ -24,6 +27,10 @@ namespace mcdt::sim {
 ///       roi: {from: roi.roi, feedback: true, max_staleness_ms: 2000}
 class SimSsdNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<SimulatedView> kView{"view"};
+  static constexpr Input<RegionOfInterest> kRoi{"roi"};
+  static constexpr Output<Detections> kDetections{"detections"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

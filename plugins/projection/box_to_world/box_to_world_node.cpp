@@ -17,13 +17,11 @@ NodeDescriptor BoxToWorldNode::describe() {
                         "Person boxes -> world measurements z with covariance Q (one per box), "
                         "from the self-pose, the camera and an upright-person height prior; "
                         "optional self-position bias correction.")
-      .input<Detections>("detections", "boxes of one frame, full-image pixels (trigger)")
-      .input<PoseWithCovariance>("pose",
-                                 "the robot's self-pose with 6x6 covariance (queue: every pose enters the history)")
-      .input<CameraInfo>("camera", "intrinsics and camera mount (latest)")
-      .optional_input<BiasEstimate>(
-          "bias", "self-position offset to remove before projecting (latest; feedback edge from spbc)")
-      .output<WorldMeasurements>("measurements", "one world measurement per accepted box, stamp of the detections")
+      .input(kDetections, "boxes of one frame, full-image pixels (trigger)")
+      .input(kPose, "the robot's self-pose with 6x6 covariance (queue: every pose enters the history)")
+      .input(kCamera, "intrinsics and camera mount (latest)")
+      .optional_input(kBias, "self-position offset to remove before projecting (latest; feedback edge from spbc)")
+      .output(kMeasurements, "one world measurement per accepted box, stamp of the detections")
       .param(param_double("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean mu_H, m"))
       .param(param_double("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev sigma_H, m"))
       .param(param_double("edge_rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance relative to the ROI height^2 (paper Table I)"))
@@ -96,7 +94,7 @@ void BoxToWorldNode::reject_box(const std::string& category, const std::string& 
 }
 
 Status BoxToWorldNode::process(ProcessContext& ctx) {
-  if (const Packet p = ctx.input("pose")) {
+  if (const Packet p = ctx.input(kPose)) {
     auto pose = p.share<PoseWithCovariance>();
     if (pose && pose != last_pose_) {  // a latest port shows the same packet on every run
       last_pose_ = pose;
@@ -106,7 +104,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
       if (st.ok()) poses_.add(p.stamp().capture_time, *pose);
     }
   }
-  const Detections* det = ctx.get<Detections>("detections");
+  const Detections* det = ctx.get(kDetections);
   if (!det) return OkStatus();  // a pose-only run: the pose went into the history
   ++stats_.frames;
   stats_.boxes += det->boxes.size();
@@ -125,7 +123,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
                             " ms before it)");
   }
   const PoseWithCovariance* pose_in = &*pose_at_capture;
-  auto camera = ctx.input("camera").share<CameraInfo>();
+  auto camera = ctx.input(kCamera).share<CameraInfo>();
   if (!camera) {
     return reject_frame(ctx, "no_camera",
                         "no camera info received yet on input 'camera' (connect the camera's info output)");
@@ -139,7 +137,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
   const geometry::CameraIntrinsics& K = camera->intrinsics;
   PoseWithCovariance pose = *pose_in;
   Eigen::Matrix3d applied_offset_cov = Eigen::Matrix3d::Zero();
-  if (const BiasEstimate* bias = ctx.get<BiasEstimate>("bias")) {
+  if (const BiasEstimate* bias = ctx.get(kBias)) {
     if (!bias->offset.allFinite()) {
       return reject_frame(ctx, "bad_bias", "bias offset has a NaN/inf entry");
     }
@@ -211,7 +209,7 @@ Status BoxToWorldNode::process(ProcessContext& ctx) {
   stats_.published += out.measurements.size();
   Stamp s = ctx.stamp();
   if (robot_id_ != 0) s.robot_id = robot_id_;
-  ctx.emit("measurements", std::move(out), s);
+  ctx.emit(kMeasurements, std::move(out), s);
   return OkStatus();
 }
 

@@ -47,7 +47,10 @@
 #include <mcdt/geometry/box_measurement.hpp>
 #include <mcdt/geometry/pose_history.hpp>
 #include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/world_measurement.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
@@ -66,6 +69,12 @@ class BoxToWorldNode : public Node {
     std::string last_reason;             ///< the latest rejection, in full
   };
 
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Detections> kDetections{"detections"};
+  static constexpr Input<PoseWithCovariance> kPose{"pose"};
+  static constexpr Input<CameraInfo> kCamera{"camera"};
+  static constexpr Input<BiasEstimate> kBias{"bias"};
+  static constexpr Output<WorldMeasurements> kMeasurements{"measurements"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

@@ -25,11 +25,11 @@ NodeDescriptor ActiveRoiNode::describe() {
   return NodeDescriptor("active_roi", NodeKind::kRoiPolicy,
                         "Next detection ROI from the track predicted to the next detection: head and feet "
                         "back-projected with k-sigma margins, fixed aspect, whole image when lost.")
-      .input<Track>("track", "the fused person track (trigger)")
-      .input<PoseWithCovariance>("pose", "this robot's self-pose (latest)")
-      .input<CameraInfo>("camera", "intrinsics, mount and image size (latest)")
-      .optional_input<BiasEstimate>("bias", "self-position offset; the pose used is position - offset (latest)")
-      .output<RegionOfInterest>("roi", "where the detector should look next, full-image pixels")
+      .input(kTrack, "the fused person track (trigger)")
+      .input(kPose, "this robot's self-pose (latest)")
+      .input(kCamera, "intrinsics, mount and image size (latest)")
+      .optional_input(kBias, "self-position offset; the pose used is position - offset (latest)")
+      .output(kRoi, "where the detector should look next, full-image pixels")
       .param(param_double("lead_time_ms", 0.0, 0.0, 60000.0,
                  "predict the track to now + this: when the ROI will be used, ms (0: the detector starts its next "
                  "frame right after the zero-time detector -> tracker -> roi chain has run)"))
@@ -71,9 +71,9 @@ Status ActiveRoiNode::open(const Params& p, const NodeContext& context) {
 }
 
 Status ActiveRoiNode::process(ProcessContext& ctx) {
-  const Track* track = ctx.get<Track>("track");
+  const Track* track = ctx.get(kTrack);
   if (!track) return ctx.did_not_run("active_roi: no track packet on this run");
-  const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+  const CameraInfo* cam = ctx.get(kCamera);
   if (!cam) return ctx.did_not_run("active_roi: no camera info yet on 'camera': the image size is unknown");
   ++stats_.runs;
   const geometry::CameraIntrinsics& K = cam->intrinsics;
@@ -83,7 +83,7 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
     ++stats_.fallback_reasons[category];
     stats_.last_reason = why;
     RegionOfInterest roi{0, 0, double(K.width), double(K.height), RegionOfInterest::Origin::kFallback};
-    ctx.emit("roi", roi);
+    ctx.emit(kRoi, roi);
     return OkStatus();
   };
 
@@ -97,13 +97,13 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
     return fallback("lost", "track not updated for " + std::to_string(seconds(now - track->last_update)) +
                                 " s (> lost_timeout_s): whole image");
   }
-  const PoseWithCovariance* pose_in = ctx.get<PoseWithCovariance>("pose");
+  const PoseWithCovariance* pose_in = ctx.get(kPose);
   if (!pose_in) return fallback("no_pose", "no self-pose yet on 'pose': whole image");
   if (Status st = geometry::validate_pose(*pose_in); !st.ok()) {
     return fallback("bad_pose", "invalid self-pose (" + st.message() + "): whole image");
   }
   PoseWithCovariance pose = *pose_in;
-  if (const BiasEstimate* b = ctx.get<BiasEstimate>("bias")) {
+  if (const BiasEstimate* b = ctx.get(kBias)) {
     if (b->offset.allFinite() && estimation::check_covariance(b->covariance, "bias").ok()) {
       pose.pose.position -= b->offset;
       pose.covariance.topLeftCorner<3, 3>() += b->covariance;
@@ -126,7 +126,7 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
                     std::string("predicted person ") + geometry::to_string(roi->status) + ": whole image");
   }
   ++stats_.from_track;
-  ctx.emit("roi", RegionOfInterest{roi->rect.x, roi->rect.y, roi->rect.width, roi->rect.height,
+  ctx.emit(kRoi, RegionOfInterest{roi->rect.x, roi->rect.y, roi->rect.width, roi->rect.height,
                                    RegionOfInterest::Origin::kTrack});
   return OkStatus();
 }

@@ -28,11 +28,11 @@ void place(double& lo, double& len, double size) {
 NodeDescriptor FixedCropNode::describe() {
   return NodeDescriptor("fixed_crop", NodeKind::kRoiPolicy,
                         "ROI policy that always returns the same crop of the image, kept inside the image.")
-      .input<Track>("track", "paces the output (trigger); its content is not used")
-      .input<PoseWithCovariance>("pose", "unused (same ports as active_roi)")
-      .input<CameraInfo>("camera", "image size (latest)")
-      .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
-      .output<RegionOfInterest>("roi", "the crop, origin kFixed")
+      .input(kTrack, "paces the output (trigger); its content is not used")
+      .input(kPose, "unused (same ports as active_roi)")
+      .input(kCamera, "image size (latest)")
+      .optional_input(kBias, "unused (same ports as active_roi)")
+      .output(kRoi, "the crop, origin kFixed")
       .param(param_double("center_u", 0.5, 0.0, 1.0, "crop centre column as a fraction of the image width"))
       .param(param_double("center_v", 0.5, 0.0, 1.0, "crop centre row as a fraction of the image height"))
       .param(param_double("height_fraction", 1.0, 0.01, 1.0, "crop height as a fraction of the image height"))
@@ -48,7 +48,7 @@ Status FixedCropNode::open(const Params& p, const NodeContext&) {
 }
 
 Status FixedCropNode::process(ProcessContext& ctx) {
-  const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+  const CameraInfo* cam = ctx.get(kCamera);
   if (!cam) return ctx.did_not_run("fixed_crop: no camera info yet on 'camera': the image size is unknown");
   const double W = cam->intrinsics.width, H = cam->intrinsics.height;
   if (!(W > 0 && H > 0)) return ctx.did_not_run("fixed_crop: camera info has no image size (width/height <= 0)");
@@ -56,7 +56,7 @@ Status FixedCropNode::process(ProcessContext& ctx) {
   double x = center_u_ * W - 0.5 * w, y = center_v_ * H - 0.5 * h;
   place(x, w, W);
   place(y, h, H);
-  ctx.emit("roi", RegionOfInterest{x, y, w, h, RegionOfInterest::Origin::kFixed});
+  ctx.emit(kRoi, RegionOfInterest{x, y, w, h, RegionOfInterest::Origin::kFixed});
   return OkStatus();
 }
 

@@ -11,20 +11,20 @@ namespace mcdt::nodes {
 NodeDescriptor FullFrameNode::describe() {
   return NodeDescriptor("full_frame", NodeKind::kRoiPolicy,
                         "ROI policy that always returns the whole image (No AS-ROI ablation).")
-      .input<Track>("track", "paces the output (trigger); its content is not used")
-      .input<PoseWithCovariance>("pose", "unused (same ports as active_roi)")
-      .input<CameraInfo>("camera", "image size (latest)")
-      .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
-      .output<RegionOfInterest>("roi", "the whole image, origin kFullFrame");
+      .input(kTrack, "paces the output (trigger); its content is not used")
+      .input(kPose, "unused (same ports as active_roi)")
+      .input(kCamera, "image size (latest)")
+      .optional_input(kBias, "unused (same ports as active_roi)")
+      .output(kRoi, "the whole image, origin kFullFrame");
 }
 
 Status FullFrameNode::process(ProcessContext& ctx) {
-  const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+  const CameraInfo* cam = ctx.get(kCamera);
   if (!cam) return ctx.did_not_run("full_frame: no camera info yet on 'camera': the image size is unknown");
   if (!(cam->intrinsics.width > 0 && cam->intrinsics.height > 0)) {
     return ctx.did_not_run("full_frame: camera info has no image size (width/height <= 0)");
   }
-  ctx.emit("roi", RegionOfInterest{0, 0, double(cam->intrinsics.width), double(cam->intrinsics.height),
+  ctx.emit(kRoi, RegionOfInterest{0, 0, double(cam->intrinsics.width), double(cam->intrinsics.height),
                                    RegionOfInterest::Origin::kFullFrame});
   return OkStatus();
 }

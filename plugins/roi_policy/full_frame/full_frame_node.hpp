@@ -16,12 +16,23 @@
 #include <cstdint>
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
 
 class FullFrameNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<PoseWithCovariance> kPose{"pose"};
+  static constexpr Input<CameraInfo> kCamera{"camera"};
+  static constexpr Input<BiasEstimate> kBias{"bias"};
+  static constexpr Output<RegionOfInterest> kRoi{"roi"};
   static NodeDescriptor describe();
   Status process(ProcessContext& ctx) override;
 };

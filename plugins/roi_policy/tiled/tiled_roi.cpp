@@ -12,11 +12,11 @@ NodeDescriptor TiledRoiNode::describe() {
   return NodeDescriptor("tiled", NodeKind::kRoiPolicy,
                         "Exhaustive tiling at native resolution (tile = detector input, overlap 0.2, optional "
                         "whole-frame pass): the exhaustive-search baseline.")
-      .input<Track>("track", "runs the policy (content unused)")
-      .optional_input<PoseWithCovariance>("pose", "unused; accepted so the policy is a drop-in replacement")
-      .optional_input<CameraInfo>("camera", "image size (intrinsics.width / height)")
-      .output<RegionsOfInterest>("rois", "the tiles (and the whole frame when full_frame_pass)")
-      .output<RegionOfInterest>("roi", "the whole frame (for single-ROI consumers)")
+      .input(kTrack, "runs the policy (content unused)")
+      .optional_input(kPose, "unused; accepted so the policy is a drop-in replacement")
+      .optional_input(kCamera, "image size (intrinsics.width / height)")
+      .output(kRois, "the tiles (and the whole frame when full_frame_pass)")
+      .output(kRoi, "the whole frame (for single-ROI consumers)")
       .param(ParamSpec{"tile_width", ParamType::kInt, std::int64_t{300}, 16.0, 16384.0, {}, {},
                        "tile width, px: the detector's input width, so tiles are seen at native resolution"})
       .param(ParamSpec{"tile_height", ParamType::kInt, std::int64_t{300}, 16.0, 16384.0, {}, {},
@@ -45,7 +45,7 @@ Status TiledRoiNode::open(const Params& p, const NodeContext&) {
 Status TiledRoiNode::process(ProcessContext& ctx) {
   int w = fixed_w_, h = fixed_h_;
   if (w <= 0) {
-    const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+    const CameraInfo* cam = ctx.get(kCamera);
     if (!cam) return ctx.did_not_run("no camera info yet (connect `camera` or set image_width / image_height)");
     w = cam->intrinsics.width;
     h = cam->intrinsics.height;
@@ -61,8 +61,8 @@ Status TiledRoiNode::process(ProcessContext& ctx) {
   // A single tile that is the whole image needs no second pass.
   if (full_frame_ && !(set.regions.size() == 1 && set.regions[0].width == w && set.regions[0].height == h))
     set.regions.push_back(whole);
-  ctx.emit("rois", std::move(set));
-  ctx.emit("roi", whole);
+  ctx.emit(kRois, std::move(set));
+  ctx.emit(kRoi, whole);
   return OkStatus();
 }
 

@@ -1,6 +1,11 @@
 #pragma once
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/roi_set.hpp>
+#include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 #include <mcdt/vision/tiling.hpp>
 
@@ -26,6 +31,12 @@ namespace mcdt::vision {
 ///   # detector: rois: {from: roi.rois, feedback: true}
 class TiledRoiNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<PoseWithCovariance> kPose{"pose"};
+  static constexpr Input<CameraInfo> kCamera{"camera"};
+  static constexpr Output<RegionsOfInterest> kRois{"rois"};
+  static constexpr Output<RegionOfInterest> kRoi{"roi"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

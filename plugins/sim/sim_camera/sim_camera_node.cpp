@@ -11,11 +11,10 @@ NodeDescriptor SimCameraNode::describe() {
   return NodeDescriptor("sim_camera", NodeKind::kSource,
                         "Renders the simulated world (textured ground, sky, a vtest.avi pedestrian at the true "
                         "person's place) into camera frames, one per mcdt.sim.View.")
-      .input<SimulatedView>("view", "the robot's true pose and the person (trigger)")
-      .input<CameraInfo>("camera", "intrinsics and mount of that robot's camera (latest)")
-      .output<Frame>("image", "the rendered BGR8 frame, the view's stamp")
-      .output<CameraInfo>("camera_out",
-                          "the camera info the frames were rendered with (once per robot; differs from the "
+      .input(kView, "the robot's true pose and the person (trigger)")
+      .input(kCamera, "intrinsics and mount of that robot's camera (latest)")
+      .output(kImage, "the rendered BGR8 frame, the view's stamp")
+      .output(kCameraOut, "the camera info the frames were rendered with (once per robot; differs from the "
                           "input's only with scale / width / height)")
       .param({"scale", ParamType::kDouble, 1.0, 0.05, 8.0, {}, {},
               "resolution factor on the CameraInfo's size and intrinsics (2: 2040x1086 -> 4080x2172)"})
@@ -72,8 +71,8 @@ Status SimCameraNode::open(const Params& p, const NodeContext&) {
 }
 
 Status SimCameraNode::process(ProcessContext& ctx) {
-  const SimulatedView* view = ctx.get<SimulatedView>("view");
-  const CameraInfo* cam = ctx.get<CameraInfo>("camera");
+  const SimulatedView* view = ctx.get(kView);
+  const CameraInfo* cam = ctx.get(kCamera);
   if (!view) return ctx.did_not_run("sim_camera: no view");
   if (!cam) return ctx.did_not_run("sim_camera: no camera info yet on 'camera'");
   const std::uint32_t robot = ctx.stamp().robot_id;
@@ -94,10 +93,10 @@ Status SimCameraNode::process(ProcessContext& ctx) {
   auto img = renderer_->render(out_cam.intrinsics, view->true_pose, cam->mount, &person);
   if (!img) return img.status().with_context("sim_camera");
   if (!camera_sent_[robot]) {
-    ctx.emit("camera_out", out_cam);
+    ctx.emit(kCameraOut, out_cam);
     camera_sent_[robot] = true;
   }
-  ctx.emit("image", Frame{std::move(img->image), "bgr8", cam->camera_id});
+  ctx.emit(kImage, Frame{std::move(img->image), "bgr8", cam->camera_id});
   return OkStatus();
 }
 

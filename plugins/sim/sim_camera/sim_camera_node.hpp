@@ -6,6 +6,8 @@
 
 #include <mcdt/descriptor.hpp>
 #include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/frame.hpp>
+#include <mcdt/messages/sim.hpp>
 #include <mcdt/node.hpp>
 #include <mcdt/vision/render.hpp>
 
@@ -25,6 +27,11 @@ namespace mcdt::sim {
 ///       camera: {from: world/sim.camera, accept: own}
 class SimCameraNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<SimulatedView> kView{"view"};
+  static constexpr Input<CameraInfo> kCamera{"camera"};
+  static constexpr Output<Frame> kImage{"image"};
+  static constexpr Output<CameraInfo> kCameraOut{"camera_out"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

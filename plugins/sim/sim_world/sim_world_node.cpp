@@ -25,11 +25,11 @@ NodeDescriptor SimWorldNode::describe() {
   return NodeDescriptor("sim_world", NodeKind::kSource,
                         "Simulated person and drones: per robot a reported self-pose and the camera's "
                         "view of the person (true box); ground truth for evaluation.")
-      .optional_input<ControlCommand>("commands", "velocity and yaw-rate commands, by stamp.robot_id")
-      .output<SimulatedView>("view", "per robot and tick: the person's true box in that camera")
-      .output<PoseWithCovariance>("pose", "per robot and tick: reported self-pose with its covariance")
-      .output<CameraInfo>("camera", "per robot, once: intrinsics and mount")
-      .output<GroundTruth>("truth", "per tick: the person and every robot's true pose and bias")
+      .optional_input(kCommands, "velocity and yaw-rate commands, by stamp.robot_id")
+      .output(kView, "per robot and tick: the person's true box in that camera")
+      .output(kPose, "per robot and tick: reported self-pose with its covariance")
+      .output(kCamera, "per robot, once: intrinsics and mount")
+      .output(kTruth, "per tick: the person and every robot's true pose and bias")
       .param({"scenario", ParamType::kString, std::string("stationary"), {}, {},
               {"stationary", "square", "random_walk"}, {}, "how the person moves"})
       .param(param_double("person_speed", 1.0, 0.0, 5.0, "walking speed, m/s (square, random_walk)"))
@@ -138,7 +138,7 @@ void SimWorldNode::close() {
 
 Status SimWorldNode::process(ProcessContext& ctx) {
   if (!ctx.is_tick()) {
-    const ControlCommand* cmd = ctx.get<ControlCommand>("commands");
+    const ControlCommand* cmd = ctx.get(kCommands);
     if (!cmd) return ctx.did_not_run("no command");
     for (auto& r : robots_)
       if (r.id() == ctx.stamp().robot_id) r.command(*cmd);
@@ -155,7 +155,7 @@ Status SimWorldNode::process(ProcessContext& ctx) {
   }
   if (!started_) {
     for (const auto& r : robots_)
-      ctx.emit("camera", CameraInfo{"cam" + std::to_string(r.id()), intrinsics_, mount_},
+      ctx.emit(kCamera, CameraInfo{"cam" + std::to_string(r.id()), intrinsics_, mount_},
                Stamp{ctx.now(), 0, r.id()});
     started_ = true;
   }
@@ -172,7 +172,7 @@ void SimWorldNode::publish(ProcessContext& ctx) {
   const std::uint64_t seq = ctx.stamp().sequence;
   for (const auto& r : robots_) {
     const Stamp stamp{ctx.now(), seq, r.id()};
-    ctx.emit("pose", r.reported_pose(noise_rng_), stamp);
+    ctx.emit(kPose, r.reported_pose(noise_rng_), stamp);
 
     SimulatedView view;
     view.image_width = intrinsics_.width;
@@ -207,10 +207,10 @@ void SimWorldNode::publish(ProcessContext& ctx) {
       view.person_box.left = cu - half_w;
       view.person_box.right = cu + half_w;
     }
-    ctx.emit("view", std::move(view), stamp);
+    ctx.emit(kView, std::move(view), stamp);
     truth.robots.push_back({r.id(), r.true_pose(), r.bias()});
   }
-  ctx.emit("truth", std::move(truth), Stamp{ctx.now(), seq, 0});
+  ctx.emit(kTruth, std::move(truth), Stamp{ctx.now(), seq, 0});
 }
 
 }  // namespace mcdt::sim

@@ -9,6 +9,10 @@
 #include <mcdt/descriptor.hpp>
 #include <mcdt/geometry/camera_intrinsics.hpp>
 #include <mcdt/geometry/frames.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/sim.hpp>
 #include <mcdt/node.hpp>
 
 #include "flight_log.hpp"
@@ -37,6 +41,12 @@ namespace mcdt::sim {
 /// paper's offline datasets re-ran the estimation on the online flight's data).
 class SimWorldNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<ControlCommand> kCommands{"commands"};
+  static constexpr Output<SimulatedView> kView{"view"};
+  static constexpr Output<PoseWithCovariance> kPose{"pose"};
+  static constexpr Output<CameraInfo> kCamera{"camera"};
+  static constexpr Output<GroundTruth> kTruth{"truth"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

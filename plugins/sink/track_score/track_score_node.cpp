@@ -20,9 +20,9 @@ double TrackScoreNode::RobotScore::nnd() const { return attempts ? 100.0 * doubl
 NodeDescriptor TrackScoreNode::describe() {
   return NodeDescriptor("track_score", NodeKind::kSink,
                         "Scores every robot's fused track against the simulator's truth; prints at the end.")
-      .input<Track>("tracks", "fused tracks of the robots, by stamp.robot_id of their producer (queue, fan-in)")
-      .optional_input<Detections>("detections", "detector outputs of the robots, for NND (queue, fan-in)")
-      .input<GroundTruth>("truth", "the simulator's truth")
+      .input(kTracks, "fused tracks of the robots, by stamp.robot_id of their producer (queue, fan-in)")
+      .optional_input(kDetections, "detector outputs of the robots, for NND (queue, fan-in)")
+      .input(kTruth, "the simulator's truth")
       .param({"skip_s", ParamType::kDouble, 0.0, 0.0, 1e9, {}, {}, "ignore track estimates before this time, s"});
 }
 
@@ -34,19 +34,19 @@ Status TrackScoreNode::open(const Params& p, const NodeContext&) {
 }
 
 Status TrackScoreNode::process(ProcessContext& ctx) {
-  if (const Packet g = ctx.input("truth")) {
+  if (const Packet g = ctx.input(kTruth)) {
     const auto* truth = g.get<GroundTruth>();
     if (truth && (truth_.empty() || g.stamp().capture_time > truth_.back().first))
       truth_.emplace_back(g.stamp().capture_time, truth->person_position);
   }
-  if (const Packet d = ctx.input("detections")) {
+  if (const Packet d = ctx.input(kDetections)) {
     if (const auto* det = d.get<Detections>()) {
       RobotScore& s = scores_[d.stamp().robot_id];
       ++s.attempts;
       s.positives += det->boxes.empty() ? 0 : 1;
     }
   }
-  const Packet tp = ctx.input("tracks");
+  const Packet tp = ctx.input(kTracks);
   const Track* track = tp.get<Track>();
   if (!track) return OkStatus();
   // ekf_decel stamps its tracks with its own robot's id.

@@ -7,6 +7,9 @@
 #include <Eigen/Core>
 
 #include <mcdt/descriptor.hpp>
+#include <mcdt/messages/detections.hpp>
+#include <mcdt/messages/sim.hpp>
+#include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
@@ -34,6 +37,10 @@ class TrackScoreNode : public Node {
     double nnd() const;  ///< percent
   };
 
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Track> kTracks{"tracks"};
+  static constexpr Input<Detections> kDetections{"detections"};
+  static constexpr Input<GroundTruth> kTruth{"truth"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

@@ -118,9 +118,9 @@ NodeDescriptor VideoSource::describe() {
   return NodeDescriptor("video", NodeKind::kSource,
                         "Frames from a video file or camera (cv::VideoCapture), with camera info and an "
                         "optional pose log; set tick_hz on the node.")
-      .output<Frame>("image", "the frame (bgr8), stamped with its capture time and index")
-      .output<CameraInfo>("camera", "camera info, with each frame")
-      .output<PoseWithCovariance>("pose", "the pose log interpolated at the frame time (only with pose_log)")
+      .output(kImage, "the frame (bgr8), stamped with its capture time and index")
+      .output(kCamera, "camera info, with each frame")
+      .output(kPose, "the pose log interpolated at the frame time (only with pose_log)")
       .param(ParamSpec{"path", ParamType::kString, std::nullopt, {}, {}, {}, {},
                        "video file, or `camera:N` for capture device N (required)"})
       .param(ParamSpec{"fps", ParamType::kDouble, 0.0, 0.0, 1000.0, {}, {},
@@ -245,9 +245,9 @@ Status VideoSource::process(ProcessContext& ctx) {
     c.mount = geometry::CameraMount::reference();
     camera_ = c;
   }
-  ctx.emit("image", Frame{img, "bgr8", camera_id_}, st);
-  ctx.emit("camera", *camera_, st);
-  if (!poses_.empty()) ctx.emit("pose", interpolate_pose(poses_, file_t), st);
+  ctx.emit(kImage, Frame{img, "bgr8", camera_id_}, st);
+  ctx.emit(kCamera, *camera_, st);
+  if (!poses_.empty()) ctx.emit(kPose, interpolate_pose(poses_, file_t), st);
   ++emitted_;
   if (max_frames_ > 0 && std::int64_t(emitted_) >= max_frames_) ctx.end_of_stream();
   return OkStatus();

@@ -10,6 +10,7 @@
 
 #include <mcdt/descriptor.hpp>
 #include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/frame.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/node.hpp>
 
@@ -52,6 +53,10 @@ Result<CameraInfo> read_camera_info(const std::string& path);
 ///     params: {path: /data/flight1.mp4, camera_info: /data/cam.yaml, pose_log: /data/poses.csv}
 class VideoSource : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Output<Frame> kImage{"image"};
+  static constexpr Output<CameraInfo> kCamera{"camera"};
+  static constexpr Output<PoseWithCovariance> kPose{"pose"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

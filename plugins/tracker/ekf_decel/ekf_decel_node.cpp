@@ -45,9 +45,8 @@ NodeDescriptor EkfDecelNode::describe() {
                         "EKF person tracker: exponentially decelerating model, sequential fusion of every "
                         "robot's measurements in capture-time order (out-of-sequence cache), chi-square gate, "
                         "nearest neighbour per message.")
-      .input<WorldMeasurements>("measurements",
-                                "world measurements from this and other robots (use policy: queue)")
-      .output<Track>("track", "the fused track after every processed message")
+      .input(kMeasurements, "world measurements from this and other robots (use policy: queue)")
+      .output(kTrack, "the fused track after every processed message")
       .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v: velocity decays to 10 % in this time, s"))
       .param(param_list("velocity_noise", {0.5, 0.5, 0.1}, 0.0, 1e6, "velocity variance added per second (x, y, z), m^2/s^3"))
       .param(param_list("position_noise", {0.0, 0.0, 0.0}, 0.0, 1e6, "extra position random walk (x, y, z), m^2/s"))
@@ -202,7 +201,7 @@ void EkfDecelNode::rebuild(const PositionMeasurement& m) {
 }
 
 Status EkfDecelNode::process(ProcessContext& ctx) {
-  const WorldMeasurements* wm = ctx.get<WorldMeasurements>("measurements");
+  const WorldMeasurements* wm = ctx.get(kMeasurements);
   if (!wm) return ctx.did_not_run("ekf_decel: no measurements packet on this run");
   ++stats_.messages;
   const TimeNs capture = ctx.stamp().capture_time;
@@ -319,7 +318,7 @@ Status EkfDecelNode::process(ProcessContext& ctx) {
     track.last_update = 0;
   }
   const Stamp out_stamp{track.time, ++out_seq_, robot_id_};
-  ctx.emit("track", std::move(track), out_stamp);
+  ctx.emit(kTrack, std::move(track), out_stamp);
   return OkStatus();
 }
 

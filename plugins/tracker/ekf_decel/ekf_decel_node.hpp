@@ -56,6 +56,8 @@
 #include <mcdt/descriptor.hpp>
 #include <mcdt/estimation/decelerating_model.hpp>
 #include <mcdt/estimation/oos_filter.hpp>
+#include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
@@ -78,6 +80,9 @@ class EkfDecelNode : public Node {
     std::string last_reason;           ///< the latest rejection / reset, in words
   };
 
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<WorldMeasurements> kMeasurements{"measurements"};
+  static constexpr Output<Track> kTrack{"track"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

@@ -10,8 +10,8 @@ NodeDescriptor LinkNode<Message>::describe_as(const char* type_name, const char*
   return NodeDescriptor(type_name, NodeKind::kTransport,
                         std::string("In-process link for ") + what +
                             ": forwards each packet after latency + |N(0, jitter)|, or loses it.")
-      .template input<Message>("in", "packets to send")
-      .template output<Message>("out", "packets received, same stamp")
+      .input(kIn, "packets to send")
+      .output(kOut, "packets received, same stamp")
       .param({"latency_ms", ParamType::kDouble, 0.0, 0.0, 60000.0, {}, {}, "fixed delay, ms"})
       .param({"jitter_ms", ParamType::kDouble, 0.0, 0.0, 60000.0, {}, {},
               "stddev of an extra half-normal delay, ms (reorders packets)"})
@@ -35,7 +35,7 @@ Status LinkNode<Message>::open(const Params& p, const NodeContext&) {
 
 template <class Message>
 Status LinkNode<Message>::process(ProcessContext& ctx) {
-  Packet in = ctx.input("in");
+  Packet in = ctx.input(kIn);
   if (!in) return ctx.did_not_run("no packet");
   auto& rng = ctx.rng();
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -47,9 +47,9 @@ Status LinkNode<Message>::process(ProcessContext& ctx) {
   if (u < loss_) return ctx.did_not_run("lost");
   const double delay_ms = latency_ms_ + std::abs(g) * jitter_ms_;
   if (delay_ms <= 0)
-    ctx.emit_packet("out", in);
+    ctx.emit_packet(kOut, in);
   else
-    ctx.emit_packet_after("out", in, from_millis(delay_ms));
+    ctx.emit_packet_after(kOut, in, from_millis(delay_ms));
   return OkStatus();
 }
 

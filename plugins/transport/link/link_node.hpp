@@ -21,6 +21,9 @@ namespace mcdt::transport {
 template <class Message>
 class LinkNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Message> kIn{"in"};
+  static constexpr Output<Message> kOut{"out"};
   static NodeDescriptor describe_as(const char* type_name, const char* what);
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

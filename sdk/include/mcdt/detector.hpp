@@ -44,6 +44,7 @@
 
 #include "mcdt/descriptor.hpp"
 #include "mcdt/messages/detections.hpp"
+#include "mcdt/messages/frame.hpp"
 #include "mcdt/messages/roi.hpp"
 #include "mcdt/messages/roi_set.hpp"
 #include "mcdt/node.hpp"
@@ -93,6 +94,14 @@ Result<DetectorRunResult> run_detector(Detector& detector, const cv::Mat& image,
                                        const std::vector<RegionOfInterest>& regions,
                                        const DetectorRunOptions& options = {});
 
+/// The ports of every DetectorNode<D> (port.hpp), for process() and for tests.
+struct DetectorPorts {
+  static constexpr Input<Frame> kImage{"image"};
+  static constexpr Input<RegionOfInterest> kRoi{"roi"};
+  static constexpr Input<RegionsOfInterest> kRois{"rois"};
+  static constexpr Output<Detections> kDetections{"detections"};
+};
+
 namespace detail {
 /// Ports and common parameters of every DetectorNode.
 NodeDescriptor detector_node_descriptor(const std::string& type_name, const std::string& doc);
@@ -107,6 +116,7 @@ Status process_detector(Detector& detector, const DetectorRunOptions& options, P
 template <class D>
 class DetectorNode final : public Node {
  public:
+  using Ports = DetectorPorts;
   static NodeDescriptor describe() {
     NodeDescriptor d = detail::detector_node_descriptor(D::kTypeName, D::kDoc);
     for (ParamSpec& p : D::params()) d.param(std::move(p));

@@ -87,11 +87,10 @@ namespace detail {
 
 NodeDescriptor detector_node_descriptor(const std::string& type_name, const std::string& doc) {
   return NodeDescriptor(type_name, NodeKind::kDetector, doc)
-      .input<Frame>("image", "the frame to look at (trigger)")
-      .optional_input<RegionOfInterest>("roi", "where to look (latest, usually feedback); absent/empty: whole image")
-      .optional_input<RegionsOfInterest>("rois",
-                                         "several regions for this frame (tiles); precedence over `roi`")
-      .output<Detections>("detections", "boxes in full-image pixels, with the region looked at")
+      .input(DetectorPorts::kImage, "the frame to look at (trigger)")
+      .optional_input(DetectorPorts::kRoi, "where to look (latest, usually feedback); absent/empty: whole image")
+      .optional_input(DetectorPorts::kRois, "several regions for this frame (tiles); precedence over `roi`")
+      .output(DetectorPorts::kDetections, "boxes in full-image pixels, with the region looked at")
       .param(ParamSpec{"interpolation", ParamType::kString, std::string("linear"), {}, {},
                        {"linear", "area", "pyr_linear", "nearest"}, {},
                        "ROI resize: linear (cost ~ detector input), area / pyr_linear (anti-aliased, cost ~ ROI "
@@ -114,13 +113,13 @@ Result<DetectorRunOptions> detector_run_options(const Params& p) {
 
 Status process_detector(Detector& detector, const DetectorRunOptions& options, ProcessContext& ctx,
                         std::uint64_t& calls) {
-  const Frame* frame = ctx.get<Frame>("image");
+  const Frame* frame = ctx.get(DetectorPorts::kImage);
   if (!frame) return ctx.did_not_run("no image");
   if (frame->image.empty()) return ctx.did_not_run("empty image");
   std::vector<RegionOfInterest> regions;
-  if (const auto* set = ctx.get<RegionsOfInterest>("rois"); set && !set->regions.empty()) {
+  if (const auto* set = ctx.get(DetectorPorts::kRois); set && !set->regions.empty()) {
     regions = set->regions;
-  } else if (const auto* roi = ctx.get<RegionOfInterest>("roi"); roi && !roi->empty()) {
+  } else if (const auto* roi = ctx.get(DetectorPorts::kRoi); roi && !roi->empty()) {
     regions.push_back(*roi);
   }
   bool overlaps = regions.empty();
@@ -129,7 +128,7 @@ Status process_detector(Detector& detector, const DetectorRunOptions& options, P
   auto res = run_detector(detector, frame->image, frame->encoding, regions, options);
   if (!res) return res.status();
   calls += res->detector_calls;
-  ctx.emit("detections", std::move(res->detections));
+  ctx.emit(DetectorPorts::kDetections, std::move(res->detections));
   return OkStatus();
 }
 
