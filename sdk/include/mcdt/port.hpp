@@ -32,28 +32,32 @@
 
 namespace mcdt {
 
-/// An input port carrying messages of type T.
+namespace detail {
+/// What Input<T> and Output<T> share: the port's name and its message type.
 template <class T>
-class Input {
+class PortName {
  public:
   using Message = T;
-  constexpr explicit Input(std::string_view name) : name_(name) {}
+  constexpr explicit PortName(std::string_view name) : name_(name) {}
   constexpr std::string_view name() const { return name_; }
 
  private:
   std::string_view name_;
 };
+}  // namespace detail
+
+/// An input port carrying messages of type T.
+template <class T>
+class Input : public detail::PortName<T> {
+ public:
+  using detail::PortName<T>::PortName;
+};
 
 /// An output port carrying messages of type T.
 template <class T>
-class Output {
+class Output : public detail::PortName<T> {
  public:
-  using Message = T;
-  constexpr explicit Output(std::string_view name) : name_(name) {}
-  constexpr std::string_view name() const { return name_; }
-
- private:
-  std::string_view name_;
+  using detail::PortName<T>::PortName;
 };
 
 namespace detail {
