@@ -32,10 +32,10 @@ Eigen::VectorXd shifted(const Eigen::VectorXd& a) {
 NodeDescriptor FormationMpcNode::describe() {
   return NodeDescriptor("formation_mpc", NodeKind::kController,
                         "MPC formation: distance, altitude, heading to the person; teammate repulsion; bearing spread.")
-      .input<Track>("track", "fused person estimate")
-      .input<PoseWithCovariance>("pose", "own self-pose")
-      .optional_input<PoseWithCovariance>("teammates", "other robots' self-poses, by stamp.robot_id (use policy: queue)")
-      .output<ControlCommand>("command", "world velocity and yaw rate, stamped with this robot's id")
+      .input(kTrack, "fused person estimate")
+      .input(kPose, "own self-pose")
+      .optional_input(kTeammates, "other robots' self-poses, by stamp.robot_id (use policy: queue)")
+      .output(kCommand, "world velocity and yaw rate, stamped with this robot's id")
       .param(param_double("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
       .param(param_double("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
       .param(param_double("dt", 0.1, 0.01, 1.0, "MPC step, s"))
@@ -169,9 +169,9 @@ HorizonReference FormationMpcNode::choose_reference(const Track& track, const ge
 }
 
 Status FormationMpcNode::process(ProcessContext& ctx) {
-  if (const Packet mate = ctx.input("teammates")) remember_teammate(mate);
-  const Track* track = ctx.get<Track>("track");
-  const PoseWithCovariance* pose = ctx.get<PoseWithCovariance>("pose");
+  if (const Packet mate = ctx.input(kTeammates)) remember_teammate(mate);
+  const Track* track = ctx.get(kTrack);
+  const PoseWithCovariance* pose = ctx.get(kPose);
   if (!track || !pose) return ctx.did_not_run("waiting for track and pose");
   const Stamp out_stamp{ctx.stamp().capture_time, ctx.stamp().sequence, robot_id_};
   const TimeNs now = ctx.now();
@@ -181,7 +181,7 @@ Status FormationMpcNode::process(ProcessContext& ctx) {
     if (++counters_.non_finite_poses == 1) log(LogLevel::kWarning, node_name_ + ": non-finite own pose, hovering");
     last_command_.setZero();
     warm_ = {};
-    ctx.emit("command", cmd, out_stamp);
+    ctx.emit(kCommand, cmd, out_stamp);
     return OkStatus();
   }
   const Eigen::Vector3d self = pose->pose.position;
@@ -190,7 +190,7 @@ Status FormationMpcNode::process(ProcessContext& ctx) {
   const Eigen::Vector3d velocity = plan_velocity(self, ref) + teammate_repulsion(self, mates, repulsion_);
   cmd.velocity = velocity.cwiseMax(-max_velocity_).cwiseMin(max_velocity_);
   last_command_ = cmd.velocity;
-  ctx.emit("command", cmd, out_stamp);
+  ctx.emit(kCommand, cmd, out_stamp);
   return OkStatus();
 }
 

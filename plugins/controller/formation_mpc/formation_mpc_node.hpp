@@ -11,6 +11,8 @@
 #include <mcdt/control/formation_geometry.hpp>
 #include <mcdt/descriptor.hpp>
 #include <mcdt/geometry/frames.hpp>
+#include <mcdt/messages/command.hpp>
+#include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 
@@ -54,6 +56,11 @@ struct FormationMpcCounters {
 ///       teammates: {from: world/sim.pose, accept: others, policy: queue, size: 64}
 class FormationMpcNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read and written in process().
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<PoseWithCovariance> kPose{"pose"};
+  static constexpr Input<PoseWithCovariance> kTeammates{"teammates"};
+  static constexpr Output<ControlCommand> kCommand{"command"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

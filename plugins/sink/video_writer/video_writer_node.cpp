@@ -38,12 +38,12 @@ NodeDescriptor VideoWriterNode::describe() {
   return NodeDescriptor("video_writer", NodeKind::kSink,
                         "Writes each robot's frames annotated with ROI, boxes and scores, the track's projected "
                         "k-sigma ellipse and a status line, to <path>/robot<id>.avi (MJPG) or numbered PNGs.")
-      .input<Frame>("image", "frames of one robot or (fan-in, policy: queue) of several (trigger)")
-      .optional_input<Detections>("detections", "the detectors' outputs, matched to frames by capture time (queue)")
-      .optional_input<Track>("track", "the robots' fused tracks (queue)")
-      .optional_input<PoseWithCovariance>("pose", "the robots' self-poses, to project the track (queue)")
-      .optional_input<CameraInfo>("camera", "the intrinsics and mount the frames were taken with (queue)")
-      .optional_input<BiasEstimate>("bias", "the robots' self-position offsets; the pose used is position - offset")
+      .input(kImage, "frames of one robot or (fan-in, policy: queue) of several (trigger)")
+      .optional_input(kDetections, "the detectors' outputs, matched to frames by capture time (queue)")
+      .optional_input(kTrack, "the robots' fused tracks (queue)")
+      .optional_input(kPose, "the robots' self-poses, to project the track (queue)")
+      .optional_input(kCamera, "the intrinsics and mount the frames were taken with (queue)")
+      .optional_input(kBias, "the robots' self-position offsets; the pose used is position - offset")
       .param(param_string("path", "video", {}, "output folder (created); files robot<id>.avi or robot<id>/*.png"))
       .param(param_string("format", "avi", {"avi", "png"}, "avi: MJPG video; png: numbered PNG files"))
       .param(param_double("fps", 10.0, 0.1, 1000.0, "frame rate written into the video, Hz"))
@@ -82,10 +82,10 @@ void VideoWriterNode::store(const Packet& p, const std::string& port) {
   auto seen = r.last_stamp.find(port);
   if (seen != r.last_stamp.end() && seen->second == p.stamp()) return;
   r.last_stamp[port] = p.stamp();
-  if (port == "image") {
+  if (port == kImage.name()) {
     if (r.pending.size() >= kMaxPending) r.pending.pop_front();  // flushed below first: only a stuck clock gets here
     r.pending.push_back(p);
-  } else if (port == "detections") {
+  } else if (port == kDetections.name()) {
     r.detections.push_back(p);
   } else if (const auto* t = p.get<Track>()) {
     r.tracks.push_back(*t);
@@ -100,8 +100,9 @@ void VideoWriterNode::store(const Packet& p, const std::string& port) {
 }
 
 Status VideoWriterNode::process(ProcessContext& ctx) {
-  for (const char* port : {"image", "detections", "track", "pose", "camera", "bias"})
-    if (const Packet p = ctx.input(port)) store(p, port);
+  for (std::string_view port :
+       {kImage.name(), kDetections.name(), kTrack.name(), kPose.name(), kCamera.name(), kBias.name()})
+    if (const Packet p = ctx.input(port)) store(p, std::string(port));
   for (auto& [id, r] : robots_) MCDT_RETURN_IF_ERROR(flush(id, r, ctx.now(), false));
   return OkStatus();
 }

@@ -13,6 +13,7 @@
 #include <mcdt/messages/command.hpp>
 #include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/frame.hpp>
+#include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
 #include <mcdt/packet.hpp>
@@ -44,6 +45,13 @@ namespace mcdt::nodes {
 ///       bias: {from: "*/bias.bias", policy: queue, size: 64}
 class VideoWriterNode : public Node {
  public:
+  // Ports (port.hpp): declared in describe(), read in process().
+  static constexpr Input<Frame> kImage{"image"};
+  static constexpr Input<Detections> kDetections{"detections"};
+  static constexpr Input<Track> kTrack{"track"};
+  static constexpr Input<PoseWithCovariance> kPose{"pose"};
+  static constexpr Input<CameraInfo> kCamera{"camera"};
+  static constexpr Input<BiasEstimate> kBias{"bias"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;
   Status process(ProcessContext& ctx) override;

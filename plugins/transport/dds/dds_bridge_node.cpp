@@ -60,8 +60,8 @@ NodeDescriptor DdsBridgeNode<Message>::describe_as(const char* type_name, const 
                         std::string("Eclipse Cyclone DDS bridge for ") + what +
                             ": publishes this robot's packets, emits the teammates' (checked, stamps kept). "
                             "Realtime mode; set tick_hz (how often it takes received samples).")
-      .template optional_input<Message>("in", "this robot's packets to publish (policy: queue, accept: own)")
-      .template output<Message>("out", "teammates' packets, original stamps, in arrival order")
+      .optional_input(kIn, "this robot's packets to publish (policy: queue, accept: own)")
+      .output(kOut, "teammates' packets, original stamps, in arrival order")
       .param(param_int("domain_id", 0, 0, 230, "DDS domain id"))
       .param(param_string("team", "mcdt", {}, "team name: the DDS partition; other teams are not seen"))
       .param(param_string("topic", topic, {}, "DDS topic name"))
@@ -129,7 +129,7 @@ Status DdsBridgeNode<Message>::process(ProcessContext& ctx) {
 
 template <class Message>
 Status DdsBridgeNode<Message>::publish(ProcessContext& ctx) {
-  const Message* m = ctx.get<Message>("in");
+  const Message* m = ctx.get(kIn);
   if (!m) return ctx.did_not_run("no packet");
   Stamp s = ctx.stamp();
   s.capture_time = to_unix(s.capture_time, unix_minus_steady_ns(), clock_skew_ns_);
@@ -181,9 +181,9 @@ void DdsBridgeNode<Message>::pass_on(ProcessContext& ctx, Decoded<Message>&& d, 
   Packet pkt = make_packet(std::move(d.message), s);
   const double delay_ms = latency_ms_ + std::abs(g) * jitter_ms_;
   if (delay_ms > 0)
-    ctx.emit_packet_after("out", std::move(pkt), from_millis(delay_ms));
+    ctx.emit_packet_after(kOut, std::move(pkt), from_millis(delay_ms));
   else
-    ctx.emit_packet("out", std::move(pkt));
+    ctx.emit_packet(kOut, std::move(pkt));
 }
 
 template <class Message>
