@@ -36,7 +36,9 @@ nodes:
       in: {from: world/bus.out, policy: queue, size: 64, accept: others}
 
   # Steps 4-7: EKF with the exponentially decelerating model, all measurements fused in
-  # capture-time order (late ones re-filtered).
+  # capture-time order (late ones re-filtered). A new track is tentative (it steers the
+  # ROI, nothing else) until 3 of its first 5 frames hit with its feet on the ground; a
+  # confirmed track without an update for 2 s is lost (plugins/tracker/ekf_decel/README.md).
   - name: tracker
     plugin: ekf_decel
     # covariances evaluated at the predicted depth: no bias toward the cameras
@@ -44,15 +46,21 @@ nodes:
     inputs:
       measurements: {from: [b2w.measurements, rx.out], policy: queue, size: 64}
 
-  # Steps 8-9: the next ROI from the prediction.
+  # Steps 8-9: the next ROI from the prediction (a tentative or confirmed track). With no
+  # track: one window of the camera's ground footprint per detector run, sized so a
+  # person of the prior height fills 37.5 % of it, nearest ground first (or nearest the
+  # lost track's last estimate); a teammate's detections start a tentative track here
+  # too, so this drone looks where its teammate sees the person.
   - name: roi
     plugin: active_roi
     # k = 3 (paper Eqs. 1-2), and no taller than 3.33 x the predicted person: below 30 %
     # of the ROI the detector's chance falls (paper Sec. III-D, "an upper boundary for
     # desired ROI size").
-    params: {k_sigma: 3.0, max_height_factor: 3.33}
+    params: {k_sigma: 3.0, max_height_factor: 3.33, search: footprint}
     inputs:
       track: tracker.track
+      # the search moves to its next window once the detector has looked at this one
+      detections: detector.detections
       pose: {from: world/sim.pose, accept: own}
       camera: {from: world/sim.camera, accept: own}
       # the track lives in the bias-corrected frame: project it with the corrected pose

@@ -5,3 +5,4 @@ mcdt_add_gtest(estimation_decelerating_model_test SOURCES decelerating_model_tes
 mcdt_add_gtest(estimation_consistency_test SOURCES consistency_test.cpp)
 mcdt_add_gtest(estimation_oos_filter_test SOURCES oos_filter_test.cpp)
 mcdt_add_gtest(estimation_roi_walk_test SOURCES roi_walk_test.cpp)
+mcdt_add_gtest(estimation_track_lifecycle_test SOURCES track_lifecycle_test.cpp)

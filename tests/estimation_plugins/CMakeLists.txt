@@ -6,3 +6,5 @@ mcdt_add_gtest(test_ekf_decel_node SOURCES ekf_decel_node_test.cpp LIBRARIES ${_
 mcdt_add_gtest(test_roi_policy_nodes SOURCES roi_policy_test.cpp LIBRARIES ${_plugin_nodes})
 mcdt_add_gtest(test_spbc SOURCES spbc_test.cpp LIBRARIES ${_plugin_nodes})
 mcdt_add_gtest(test_node_runner SOURCES node_runner_test.cpp LIBRARIES ${_plugin_nodes})
+mcdt_add_gtest(test_track_lifecycle_node SOURCES track_lifecycle_node_test.cpp LIBRARIES ${_plugin_nodes})
+mcdt_add_gtest(test_search_roi SOURCES search_roi_test.cpp LIBRARIES ${_plugin_nodes})

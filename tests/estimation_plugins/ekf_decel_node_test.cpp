@@ -110,7 +110,7 @@ TEST(EkfDecel, ConfirmationNearestNeighbourAndGate) {
   send(r, single(0.25, P));
   EXPECT_FALSE(r.last<Track>("track")->initialized);
   send(r, single(0.5, P));
-  EXPECT_TRUE(r.last<Track>("track")->initialized) << "confirm_count = 2 gated updates";
+  EXPECT_TRUE(r.last<Track>("track")->initialized) << "M = 3 agreeing hits (the start included)";
   for (int i = 3; i < 12; ++i) send(r, single(0.25 * i, P));
 
   // Two boxes in one frame: a false one 6 m away (listed first, higher score), the true one.
@@ -131,8 +131,10 @@ TEST(EkfDecel, ConfirmationNearestNeighbourAndGate) {
   EXPECT_TRUE(tr->initialized);
 }
 
+// (These two follow the filter alone: a confirmed track is otherwise lost after 2 s
+// without updates, before any gap reset; track_lifecycle_node_test.cpp tests that.)
 TEST(EkfDecel, ResetAfterAGapAndOnABackwardsJump) {
-  NodeRunner r = open_tracker();
+  NodeRunner r = open_tracker({{"lost_after_s", 1e6}});
   for (int i = 0; i < 40; ++i) send(r, single(0.25 * i, Eigen::Vector3d(0, 0, 0.85)));
   EXPECT_TRUE(r.last<Track>("track")->initialized);
   // 15 s later somewhere else: new track, unconfirmed, at the new place.
@@ -160,7 +162,7 @@ TEST(EkfDecel, SlightlyTooOldIsDroppedAndCounted) {
 }
 
 TEST(EkfDecel, ComesToRestWithoutMeasurementsWhileCovarianceGrows) {
-  NodeRunner r = open_tracker();
+  NodeRunner r = open_tracker({{"lost_after_s", 1e6}});
   for (int i = 0; i <= 40; ++i) send(r, single(0.25 * i, Eigen::Vector3d(1.4 * 0.25 * i, 0, 0.85), 0.05));
   const Track moving = *r.last<Track>("track");
   // The decelerating model under-estimates a constant speed (it expects decay).

@@ -77,7 +77,7 @@ Status SimSsdNode::process(ProcessContext& ctx) {
   for (double& n : noise) n = gauss(rng);
   const double u_score = uni(rng);
 
-  if (view->person_in_front) {
+  if (view->person_in_front && !view->person_occluded) {
     const auto& gt = view->person_box;
     const double vt = std::max(gt.top, T), vb = std::min(gt.bottom, B);
     const double vl = std::max(gt.left, L), vr = std::min(gt.right, R);

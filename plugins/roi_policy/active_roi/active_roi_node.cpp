@@ -7,6 +7,7 @@
 #include <mcdt/estimation/covariance.hpp>
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/roi.hpp>
 #include <mcdt/messages/track.hpp>
@@ -29,6 +30,9 @@ NodeDescriptor ActiveRoiNode::describe() {
       .input<PoseWithCovariance>("pose", "this robot's self-pose (latest)")
       .input<CameraInfo>("camera", "intrinsics, mount and image size (latest)")
       .optional_input<BiasEstimate>("bias", "self-position offset; the pose used is position - offset (latest)")
+      .optional_input<Detections>("detections",
+                                  "this robot's detector output (latest): search moves to the next window once "
+                                  "the detector has looked at the current one")
       .output<RegionOfInterest>("roi", "where the detector should look next, full-image pixels")
       .param(param_double("lead_time_ms", 0.0, 0.0, 60000.0,
                  "predict the track to now + this: when the ROI will be used, ms (0: the detector starts its next "
@@ -40,6 +44,12 @@ NodeDescriptor ActiveRoiNode::describe() {
                  "largest ROI height as a multiple of the predicted person height (0: no bound; the paper's "
                  "30 % detectability limit gives 3.33)"))
       .param(param_double("lost_timeout_s", 3.0, 0.0, 1e6, "whole image when the track was not updated for this long, s"))
+      .param(ParamSpec{"search", ParamType::kString, std::string("whole_image"), {}, {}, {"whole_image", "footprint"},
+                       {}, "with no track to follow: the whole image, or one ground-footprint window per run"})
+      .param(param_double("search_fill", 0.375, 0.05, 0.95,
+                 "footprint search: a prior-height person at a window's range fills this share of its height"))
+      .param(param_double("search_max_range_m", 40.0, 1.0, 1e4, "footprint search: farthest ground searched, m"))
+      .param(param_double("ground_z", 0.0, -1e4, 1e4, "footprint search: the ground plane's world height, m"))
       .param(param_double("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean, m"))
       .param(param_double("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev, m"))
       .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the prediction model (as the tracker), s"))
@@ -66,6 +76,14 @@ Status ActiveRoiNode::open(const Params& p, const NodeContext& context) {
   options_.height.stddev = p.get<double>("person_height_stddev");
   lead_ = from_millis(p.get<double>("lead_time_ms"));
   lost_timeout_ = p.get<double>("lost_timeout_s");
+  search_footprint_ = p.get<std::string>("search") == "footprint";
+  geometry::SearchWindowOptions so;
+  so.fill = p.get<double>("search_fill");
+  so.aspect = options_.aspect;
+  so.max_range = p.get<double>("search_max_range_m");
+  so.ground_z = p.get<double>("ground_z");
+  so.height = options_.height;
+  search_ = SearchCycle(so);
   stats_ = {};
   return OkStatus();
 }
@@ -78,16 +96,36 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
   ++stats_.runs;
   const geometry::CameraIntrinsics& K = cam->intrinsics;
 
+  const PoseWithCovariance* pose_in = ctx.get<PoseWithCovariance>("pose");
+  const bool pose_ok = pose_in && geometry::validate_pose(*pose_in).ok();
+  PoseWithCovariance pose = pose_ok ? *pose_in : PoseWithCovariance{};
+  if (const BiasEstimate* b = ctx.get<BiasEstimate>("bias"); b && pose_ok) {
+    if (b->offset.allFinite() && estimation::check_covariance(b->covariance, "bias").ok()) {
+      pose.pose.position -= b->offset;
+      pose.covariance.topLeftCorner<3, 3>() += b->covariance;
+    }
+  }
   auto fallback = [&](const std::string& category, const std::string& why) {
     ++stats_.fallbacks;
     ++stats_.fallback_reasons[category];
     stats_.last_reason = why;
+    if (search_footprint_ && pose_ok) {
+      if (auto w = search_window(ctx, *cam, pose, *track); w) {
+        ++stats_.search_windows;
+        ctx.emit("roi", *w);
+        return OkStatus();
+      }
+    }
     RegionOfInterest roi{0, 0, double(K.width), double(K.height), RegionOfInterest::Origin::kFallback};
     ctx.emit("roi", roi);
     return OkStatus();
   };
 
-  if (!track->initialized) return fallback("uninitialized", "track not initialized: whole image");
+  const bool followable = track->initialized || track->status == TrackStatus::kTentative;
+  if (!followable) return fallback("uninitialized", "no tentative or confirmed track: search");
+  // A confirmed track ends the search; a tentative one only interrupts it (a ghost must
+  // not send the cycle back to its first window).
+  if (track->initialized) search_.reset();
   if (!track->state.allFinite()) return fallback("invalid_track", "track state has a NaN/inf entry: whole image");
   if (Status st = estimation::check_covariance(track->covariance, "track covariance"); !st.ok()) {
     return fallback("invalid_track", st.message() + ": whole image");
@@ -97,17 +135,9 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
     return fallback("lost", "track not updated for " + std::to_string(seconds(now - track->last_update)) +
                                 " s (> lost_timeout_s): whole image");
   }
-  const PoseWithCovariance* pose_in = ctx.get<PoseWithCovariance>("pose");
   if (!pose_in) return fallback("no_pose", "no self-pose yet on 'pose': whole image");
   if (Status st = geometry::validate_pose(*pose_in); !st.ok()) {
     return fallback("bad_pose", "invalid self-pose (" + st.message() + "): whole image");
-  }
-  PoseWithCovariance pose = *pose_in;
-  if (const BiasEstimate* b = ctx.get<BiasEstimate>("bias")) {
-    if (b->offset.allFinite() && estimation::check_covariance(b->covariance, "bias").ok()) {
-      pose.pose.position -= b->offset;
-      pose.covariance.topLeftCorner<3, 3>() += b->covariance;
-    }
   }
 
   estimation::PersonState s;
@@ -129,6 +159,19 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
   ctx.emit("roi", RegionOfInterest{roi->rect.x, roi->rect.y, roi->rect.width, roi->rect.height,
                                    RegionOfInterest::Origin::kTrack});
   return OkStatus();
+}
+
+std::optional<RegionOfInterest> ActiveRoiNode::search_window(ProcessContext& ctx, const CameraInfo& cam,
+                                                            const PoseWithCovariance& pose, const Track& track) {
+  std::optional<SearchCycle::Seed> seed;
+  if (track.has_estimate && track.state.head<3>().allFinite())
+    seed = SearchCycle::Seed{track.track_id, track.state.head<3>()};
+  const Packet used = ctx.input("detections");
+  const Detections* det = used.get<Detections>();
+  auto w = search_.next(cam.intrinsics, pose.pose, cam.mount, seed, det, det ? used.stamp().capture_time : 0);
+  if (!w || !w->has_value()) return std::nullopt;
+  const geometry::ImageRect& r = **w;
+  return RegionOfInterest{r.x, r.y, r.width, r.height, RegionOfInterest::Origin::kSearch};
 }
 
 void ActiveRoiNode::close() {

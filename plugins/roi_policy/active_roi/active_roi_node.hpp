@@ -6,16 +6,22 @@
 //   in  pose   (latest)           mcdt.Pose/1        this robot's self-pose
 //   in  camera (latest)           mcdt.CameraInfo/1  intrinsics, mount, image size
 //   in  bias   (latest, optional) mcdt.Bias/1        self-position offset (pose - offset)
-//   out roi                       mcdt.Roi/1         full-image pixels; origin kTrack or kFallback
+//   in  detections (latest, opt.) mcdt.Detections/1  this robot's detector output (search pacing)
+//   out roi                       mcdt.Roi/1         full-image pixels; origin kTrack, kSearch
+//                                                    or kFallback
 //
-// The track is predicted with the decelerating model (estimation::
+// A tentative or confirmed track (Track::status) is followed: the track is predicted
+// with the decelerating model (estimation::
 // ExponentialDecelerationModel, the tracker's parameters) to max(track time, now +
 // lead_time_ms) and handed to geometry::compute_active_roi (k sigma margins on head and
 // feet, aspect, minimum height, kept inside the image). Falls back to the WHOLE image
 // (origin kFallback) when the track is not initialized, not updated for
 // lost_timeout_s, invalid (NaN, non-PSD), the pose is missing or invalid, or the
-// prediction is behind the camera / off the image. Without camera info there is no
-// image size: did_not_run.
+// prediction is behind the camera / off the image. With `search: footprint` it searches
+// instead: one window of the camera's ground footprint per detector run, sized for the
+// height prior (geometry/search_windows.hpp), nearest first -- or, when the track carries
+// the last estimate of a lost track (has_estimate), nearest that estimate first
+// (search_cycle.hpp). Without camera info there is no image size: did_not_run.
 //
 //   - name: roi
 //     plugin: active_roi          # or full_frame / fixed_crop (ablations)
@@ -27,12 +33,19 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <mcdt/descriptor.hpp>
 #include <mcdt/estimation/decelerating_model.hpp>
 #include <mcdt/geometry/active_roi.hpp>
+#include <mcdt/messages/camera_info.hpp>
+#include <mcdt/messages/pose.hpp>
+#include <mcdt/messages/roi.hpp>
+#include <mcdt/messages/track.hpp>
 #include <mcdt/node.hpp>
+
+#include "search_cycle.hpp"
 
 namespace mcdt::nodes {
 
@@ -42,6 +55,7 @@ class ActiveRoiNode : public Node {
     std::uint64_t runs = 0;
     std::uint64_t from_track = 0;
     std::uint64_t fallbacks = 0;
+    std::uint64_t search_windows = 0;  ///< fallbacks answered with a footprint window
     std::map<std::string, std::uint64_t> fallback_reasons;
     std::string last_reason;
   };
@@ -54,11 +68,16 @@ class ActiveRoiNode : public Node {
   const Stats& stats() const { return stats_; }
 
  private:
+  std::optional<RegionOfInterest> search_window(ProcessContext& ctx, const CameraInfo& cam,
+                                                const PoseWithCovariance& pose, const Track& track);
+
   std::string name_;
   estimation::ExponentialDecelerationModel model_;
   geometry::ActiveRoiOptions options_;
   TimeNs lead_ = 0;
   double lost_timeout_ = 3.0;
+  bool search_footprint_ = false;
+  SearchCycle search_;
   Stats stats_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/roi.hpp>
 #include <mcdt/messages/track.hpp>
@@ -32,6 +33,7 @@ NodeDescriptor FixedCropNode::describe() {
       .input<PoseWithCovariance>("pose", "unused (same ports as active_roi)")
       .input<CameraInfo>("camera", "image size (latest)")
       .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
+      .optional_input<Detections>("detections", "unused (same ports as active_roi)")
       .output<RegionOfInterest>("roi", "the crop, origin kFixed")
       .param(param_double("center_u", 0.5, 0.0, 1.0, "crop centre column as a fraction of the image width"))
       .param(param_double("center_v", 0.5, 0.0, 1.0, "crop centre row as a fraction of the image height"))

@@ -2,6 +2,7 @@
 
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/roi.hpp>
 #include <mcdt/messages/track.hpp>
@@ -15,6 +16,7 @@ NodeDescriptor FullFrameNode::describe() {
       .input<PoseWithCovariance>("pose", "unused (same ports as active_roi)")
       .input<CameraInfo>("camera", "image size (latest)")
       .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
+      .optional_input<Detections>("detections", "unused (same ports as active_roi)")
       .output<RegionOfInterest>("roi", "the whole image, origin kFullFrame");
 }
 

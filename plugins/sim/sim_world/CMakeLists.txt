@@ -1,4 +1,4 @@
-add_library(mcdt_sim_world_nodes STATIC flight_log.cpp person_motion.cpp robot_model.cpp sim_world_node.cpp)
+add_library(mcdt_sim_world_nodes STATIC flight_log.cpp occlusion_schedule.cpp person_motion.cpp robot_model.cpp sim_world_node.cpp)
 target_link_libraries(mcdt_sim_world_nodes PUBLIC mcdt::sdk)
 target_include_directories(mcdt_sim_world_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(mcdt_sim_world_nodes PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

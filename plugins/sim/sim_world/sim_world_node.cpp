@@ -64,7 +64,9 @@ NodeDescriptor SimWorldNode::describe() {
       .param({"record_flight", ParamType::kString, std::string(), {}, {}, {}, {},
               "write every robot's true pose per tick to this CSV at the end (empty: no)"})
       .param({"replay_flight", ParamType::kString, std::string(), {}, {}, {}, {},
-              "fly this recorded CSV instead of following the commands (empty: fly)"});
+              "fly this recorded CSV instead of following the commands (empty: fly)"})
+      .param({"occlusions", ParamType::kDoubleList, std::vector<double>{}, 0.0, 1e9, {}, {},
+              "the person hidden from cameras: triples [start_s, end_s, robot_id (0: all)], s since the start"});
 }
 
 Status SimWorldNode::open(const Params& p, const NodeContext& context) {
@@ -118,6 +120,10 @@ Status SimWorldNode::open(const Params& p, const NodeContext& context) {
     start.rpy = Eigen::Vector3d(0, 0, std::remainder(b + M_PI, 2 * M_PI));  // facing the person
     robots_.emplace_back(static_cast<std::uint32_t>(ids[i]), start, flight, error, bias_rng_);
   }
+  auto occlusions = OcclusionSchedule::from_triples(p.get<std::vector<double>>("occlusions"));
+  if (!occlusions) return occlusions.status();
+  occlusions_ = std::move(*occlusions);
+  started_ = false;
   record_path_ = p.get<std::string>("record_flight");
   replay_.reset();
   if (const std::string& replay = p.get<std::string>("replay_flight"); !replay.empty()) {
@@ -147,6 +153,7 @@ Status SimWorldNode::process(ProcessContext& ctx) {
   const double dt = started_ ? seconds(ctx.now() - last_tick_) : 0.0;
   if (dt < 0) return InvalidArgument("clock went backwards");
   last_tick_ = ctx.now();
+  if (!started_) first_tick_ = ctx.now();
   person_->step(dt);
   for (auto& r : robots_) {
     r.step(dt, bias_rng_);
@@ -199,6 +206,7 @@ void SimWorldNode::publish(ProcessContext& ctx) {
       v[i] = proj->pixel.y();
     }
     view.person_in_front = in_front;
+    view.person_occluded = occlusions_.hidden(seconds(ctx.now() - first_tick_), r.id());
     if (in_front) {
       view.person_box.top = v[0];
       view.person_box.bottom = v[1];

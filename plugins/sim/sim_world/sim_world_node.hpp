@@ -12,6 +12,7 @@
 #include <mcdt/node.hpp>
 
 #include "flight_log.hpp"
+#include "occlusion_schedule.hpp"
 #include "person_motion.hpp"
 #include "robot_model.hpp"
 
@@ -35,6 +36,8 @@ namespace mcdt::sim {
 /// `record_flight` writes every robot's true pose per tick to a CSV at close;
 /// `replay_flight` flies a recorded flight instead of following the commands (the
 /// paper's offline datasets re-ran the estimation on the online flight's data).
+/// `occlusions` hides the person from given cameras over given intervals (the view says
+/// person_occluded; sim_ssd then finds no person, false positives go on).
 class SimWorldNode : public Node {
  public:
   static NodeDescriptor describe();
@@ -55,7 +58,8 @@ class SimWorldNode : public Node {
   std::optional<FlightLog> replay_;
   std::string record_path_;
   FlightLog record_;
-  TimeNs last_tick_ = 0;
+  OcclusionSchedule occlusions_;
+  TimeNs last_tick_ = 0, first_tick_ = 0;
   bool started_ = false;
 };
 

@@ -23,14 +23,32 @@ NodeDescriptor TrackScoreNode::describe() {
       .input<Track>("tracks", "fused tracks of the robots, by stamp.robot_id of their producer (queue, fan-in)")
       .optional_input<Detections>("detections", "detector outputs of the robots, for NND (queue, fan-in)")
       .input<GroundTruth>("truth", "the simulator's truth")
-      .param({"skip_s", ParamType::kDouble, 0.0, 0.0, 1e9, {}, {}, "ignore track estimates before this time, s"});
+      .param({"skip_s", ParamType::kDouble, 0.0, 0.0, 1e9, {}, {}, "ignore track estimates before this time, s"})
+      .param(param_double("false_track_distance_m", 2.0, 0.0, 1e6,
+                 "a track confirmed farther than this from the truth is a false track, m"))
+      .param(param_double("reacquire_after_s", -1.0, -1.0, 1e9,
+                 "report the time from this instant (an occlusion's end) to the first confirmed update after it, "
+                 "s (-1: not reported)"));
 }
 
 Status TrackScoreNode::open(const Params& p, const NodeContext&) {
   skip_s_ = p.get<double>("skip_s");
+  event_options_ = {};
+  event_options_.false_track_distance = p.get<double>("false_track_distance_m");
+  if (const double r = p.get<double>("reacquire_after_s"); r >= 0) event_options_.reacquire_after_s = r;
   scores_.clear();
   truth_.clear();
   return OkStatus();
+}
+
+TrackScoreNode::RobotScore& TrackScoreNode::robot(std::uint32_t id) {
+  auto it = scores_.find(id);
+  if (it == scores_.end()) {
+    RobotScore fresh;
+    fresh.events = eval::TrackEventCounter(event_options_);
+    it = scores_.emplace(id, fresh).first;
+  }
+  return it->second;
 }
 
 Status TrackScoreNode::process(ProcessContext& ctx) {
@@ -41,7 +59,7 @@ Status TrackScoreNode::process(ProcessContext& ctx) {
   }
   if (const Packet d = ctx.input("detections")) {
     if (const auto* det = d.get<Detections>()) {
-      RobotScore& s = scores_[d.stamp().robot_id];
+      RobotScore& s = robot(d.stamp().robot_id);
       ++s.attempts;
       s.positives += det->boxes.empty() ? 0 : 1;
     }
@@ -50,11 +68,12 @@ Status TrackScoreNode::process(ProcessContext& ctx) {
   const Track* track = tp.get<Track>();
   if (!track) return OkStatus();
   // ekf_decel stamps its tracks with its own robot's id.
-  RobotScore& s = scores_[tp.stamp().robot_id];
-  if (!track->initialized || seconds(track->time) < skip_s_ || truth_.empty()) return OkStatus();
+  RobotScore& s = robot(tp.stamp().robot_id);
   auto it = std::lower_bound(truth_.begin(), truth_.end(), track->time,
                              [](const auto& a, TimeNs t) { return a.first < t; });
-  if (it == truth_.end()) --it;
+  if (it == truth_.end() && !truth_.empty()) --it;
+  s.events.add(*track, truth_.empty() ? std::nullopt : std::optional<Eigen::Vector3d>(it->second));
+  if (!track->initialized || seconds(track->time) < skip_s_ || truth_.empty()) return OkStatus();
   const Eigen::Vector3d e = track->state.head<3>() - it->second;
   if (!e.allFinite()) return InvalidArgument("track state is not finite");
   ++s.samples;
@@ -74,6 +93,19 @@ void TrackScoreNode::close() {
   for (const auto& [id, s] : scores_)
     std::printf("  %5u  %7llu  %10.3f  %10.3f  %5.2f  %7.1f\n", id, (unsigned long long)s.samples, s.rms_2d(),
                 s.rms_3d(), s.nees(), s.nnd());
+  std::printf("Track life (confirmed: M of N agreeing frames on the ground; false: median error > %.1f m):\n",
+              event_options_.false_track_distance);
+  std::printf("  robot  first confirmed (s)  confirmations  deletions  false  search (s)  re-acquired (s)\n");
+  for (const auto& [id, s] : scores_) {
+    const eval::TrackEvents e = s.events.events();
+    std::printf("  %5u  %19s  %13llu  %9llu  %5llu  %10.1f  %15s\n", id,
+                e.first_confirmed_s ? std::to_string(*e.first_confirmed_s).substr(0, 6).c_str() : "never",
+                (unsigned long long)e.confirmations, (unsigned long long)e.deletions,
+                (unsigned long long)e.false_tracks, e.search_s,
+                !event_options_.reacquire_after_s ? "-"
+                : e.reacquired_s                  ? std::to_string(*e.reacquired_s).substr(0, 6).c_str()
+                                                  : "never");
+  }
   std::fflush(stdout);
 }
 

@@ -19,8 +19,16 @@
 //     the others are discarded and counted.
 //   - Start: from the first measurement (the highest score of its message), velocity 0,
 //     humbly: position covariance the smallest upper bound of diag(initial_variance) and
-//     init_inflation * Q. The track is reported `initialized` only after
-//     `confirm_count` gated updates.
+//     init_inflation * Q.
+//   - Life (estimation/track_lifecycle.hpp; Track::status): only a measurement known to
+//     `start_max_sd` starts a track (a box the ROI cut is not); a new track is tentative;
+//     confirmed (Track::initialized) when `confirm_hits` (M) of its first
+//     `confirm_frames` (N) frames hit -- gated and agreeing with its earlier detections
+//     (`confirm_max_speed`), the start included -- and its centroid
+//     height is consistent with feet on the ground (`ground_*`); else deleted after its
+//     N frames (search). Frames are this robot's own detector runs and the teammates'
+//     runs that hit. A confirmed track without a gated update for `lost_after_s` (T) is
+//     lost: search again, the last estimate published (has_estimate) as where to look.
 //   - Reset: after a gap > `reset_gap_s` between the newest state and a message, on a
 //     backwards capture-time jump beyond the cache by more than `backward_jump_s`, and
 //     after `reinit_after_rejections` consecutive gated-out measurements (re-start from
@@ -56,6 +64,9 @@
 #include <mcdt/descriptor.hpp>
 #include <mcdt/estimation/decelerating_model.hpp>
 #include <mcdt/estimation/oos_filter.hpp>
+#include <mcdt/estimation/track_lifecycle.hpp>
+#include <mcdt/messages/track.hpp>
+#include <mcdt/messages/world_measurement.hpp>
 #include <mcdt/node.hpp>
 
 namespace mcdt::nodes {
@@ -75,6 +86,12 @@ class EkfDecelNode : public Node {
     std::uint64_t starts = 0;          ///< tracks started (first, and after each reset)
     std::uint64_t resets_gap = 0, resets_backward = 0, resets_rejections = 0;
     std::uint64_t without_box = 0;     ///< update_space image: measurements that had no box (z, Q used)
+    std::uint64_t confirmations = 0;   ///< tentative -> confirmed
+    std::uint64_t tentative_deleted = 0;  ///< tentative tracks that did not confirm in N frames
+    std::uint64_t not_grounded = 0;    ///< M of N reached but the height was off the ground
+    std::uint64_t disagreeing = 0;     ///< gated, but not agreeing with the tentative track's detections
+    std::uint64_t lost = 0;            ///< confirmed tracks lost after T without an update
+    std::uint64_t not_started = 0;     ///< measurements too vague to start a track (start_max_sd)
     std::string last_reason;           ///< the latest rejection / reset, in words
   };
 
@@ -85,7 +102,7 @@ class EkfDecelNode : public Node {
 
   const Stats& stats() const { return stats_; }
   bool has_track() const { return filter_.has_value(); }
-  bool confirmed() const { return confirmed_; }
+  bool confirmed() const { return lifecycle_ && lifecycle_->status() == TrackStatus::kConfirmed; }
   /// Gated updates fused since the track started (the initialiser not included).
   std::size_t accepted_updates() const;
   /// update_space image: image-space updates, and boxes that fell back to z and Q because
@@ -96,9 +113,19 @@ class EkfDecelNode : public Node {
  private:
   double to_s(TimeNs t) const { return seconds(t - epoch_); }
   TimeNs to_ns(double t) const { return epoch_ + from_seconds(t); }
-  void start(const estimation::PositionMeasurement& m);
-  /// Inserts into the filter with the bookkeeping; returns false when dropped.
-  void insert(const estimation::PositionMeasurement& m);
+  /// A new track (new_track) or a young one rebuilt from its history.
+  void start(const estimation::PositionMeasurement& m, bool new_track = true);
+  /// Inserts into the filter with the bookkeeping; true when the gate accepted it.
+  bool insert(const estimation::PositionMeasurement& m);
+  /// What a message did to the track.
+  enum class Hit { kNone, kGated, kStarted };
+  Hit fuse(const std::vector<estimation::PositionMeasurement>& cands, const std::vector<float>& scores,
+           const WorldMeasurements& wm, double t);
+  /// Confirms, deletes a failed tentative track, or loses a stale confirmed one.
+  void advance_lifecycle(double t);
+  /// Confirmed and no gated update for T: lost, its last estimate kept as the seed.
+  void drop_if_lost(double t);
+  void publish(ProcessContext& ctx, double t, TimeNs capture);
   void rebuild(const estimation::PositionMeasurement& m);
   /// Drops the filter, keeping its box-update counts.
   void retire_filter();
@@ -108,7 +135,16 @@ class EkfDecelNode : public Node {
   estimation::ExponentialDecelerationModel model_;
   estimation::OosFilterOptions filter_options_;
   double init_inflation_ = 4.0;
-  std::size_t confirm_count_ = 2;
+  std::optional<estimation::TrackLifecycle> lifecycle_;
+  estimation::GroundConsistency ground_;
+  estimation::DetectionAgreement agreement_;
+  estimation::TrackInitiator initiator_;
+  struct Seed {
+    estimation::PersonState state;
+    double last_update = 0;
+    std::uint64_t track_id = 0;
+  };
+  std::optional<Seed> seed_;  ///< the last estimate of a lost track, until a new one confirms
   bool depth_rescale_ = false;
   std::size_t box_updates_past_ = 0, box_fallbacks_past_ = 0;
   double reset_gap_ = 10.0, backward_jump_ = 1.0;
@@ -122,7 +158,6 @@ class EkfDecelNode : public Node {
   std::vector<estimation::PositionMeasurement> history_;  ///< all since start, while complete
   bool history_complete_ = false;
   std::size_t inserted_ = 0;
-  bool confirmed_ = false;
   double last_accepted_ = 0;
   std::size_t reject_streak_ = 0;
   std::uint64_t out_seq_ = 0;

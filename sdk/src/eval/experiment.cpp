@@ -62,6 +62,10 @@ constexpr double kChi3Low = 0.2158, kChi3High = 9.3484;
 
 }  // namespace
 
+bool RobotScore::lost() const {
+  return nnd() < 20.0 || !(rms_3d_truth <= 5.0) || !events.first_confirmed_s;
+}
+
 Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
   YAML::Node root;
   try {
@@ -95,6 +99,11 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
       else if (ref == "square") sc.reference = Reference::kSquare;
       else return InvalidArgument(where(path, s["reference"]) + ": reference must be mean_point or square, got '" + ref + "'");
       if (s["square_side"]) sc.square_side = s["square_side"].as<double>();
+      if (s["reacquire_after_s"]) {
+        sc.reacquire_after_s = s["reacquire_after_s"].as<double>();
+        if (!(*sc.reacquire_after_s >= 0) || !std::isfinite(*sc.reacquire_after_s))
+          return InvalidArgument(where(path, s["reacquire_after_s"]) + ": reacquire_after_s must be a time >= 0, s");
+      }
       spec.scenarios.push_back(sc);
     }
     for (const auto& d : root["datasets"]) {
@@ -181,6 +190,9 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
   TruthHistory truth;
   Collected c;
   out.robots.resize(dataset.evaluate.size());
+  TrackEventOptions event_options;
+  event_options.reacquire_after_s = scenario.reacquire_after_s;
+  std::vector<TrackEventCounter> events(dataset.evaluate.size(), TrackEventCounter(event_options));
   auto check = [&](Status st) {
     if (!st.ok() && out.status.ok()) out.status = st;
   };
@@ -190,8 +202,9 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
   for (std::size_t i = 0; i < dataset.evaluate.size(); ++i) {
     const std::string& robot = dataset.evaluate[i];
     out.robots[i].robot = robot;
-    check(e.subscribe(robot + "/" + eval.track_port, [&c, i](const Packet& p) {
+    check(e.subscribe(robot + "/" + eval.track_port, [&c, &events, &truth, i](const Packet& p) {
       const auto* t = p.get<Track>();
+      if (t) events[i].add(*t, truth.at(t->time));
       if (!t || !t->initialized) return;
       c.estimates.push_back(t->state.head<3>());
       c.covariances.push_back(t->covariance.topLeftCorner<3, 3>());
@@ -217,6 +230,7 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
     c.truth.push_back(g ? *g : Eigen::Vector3d::Constant(std::nan("")));
   }
   out.samples = c.estimates.size();
+  for (std::size_t i = 0; i < out.robots.size(); ++i) out.robots[i].events = events[i].events();
   if (c.estimates.empty()) {
     out.status = Unavailable("no initialized track estimate was produced by " + dataset.evaluate.front());
     return out;
@@ -234,6 +248,15 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
                                   : double(std::count_if(nees.begin(), nees.end(), [](double v) {
                                       return v >= kChi3Low && v <= kChi3High;
                                     })) / double(nees.size());
+  std::vector<double> sum_sq(out.robots.size(), 0.0);
+  for (std::size_t k = 0; k < c.estimates.size(); ++k) {
+    sum_sq[std::size_t(c.robot_index[k])] += tru.errors_3d[k] * tru.errors_3d[k];
+    ++out.robots[std::size_t(c.robot_index[k])].samples;
+  }
+  for (std::size_t i = 0; i < out.robots.size(); ++i) {
+    RobotScore& rb = out.robots[i];
+    rb.rms_3d_truth = rb.samples ? std::sqrt(sum_sq[i] / double(rb.samples)) : std::nan("");
+  }
   for (std::size_t k = 0; k < c.estimates.size(); ++k) {
     if (c.robot_index[k] != 0) continue;
     out.time.push_back(c.times[k]);

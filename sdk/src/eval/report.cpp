@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -52,6 +53,61 @@ std::string slug(const std::string& s) {
   return o;
 }
 
+std::string optional_text(const std::optional<double>& v) { return v ? fmt(*v) : std::string(); }
+
+/// The median of the values, "never" ones (nullopt) counted as larger than all.
+std::string median_text(std::vector<std::optional<double>> v) {
+  if (v.empty()) return "n/a";
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a && (!b || *a < *b); });
+  const auto& m = v[(v.size() - 1) / 2];
+  return m ? fmt(*m, 2) : "never";
+}
+
+std::string max_text(const std::vector<std::optional<double>>& v) {
+  if (v.empty()) return "n/a";
+  double m = 0;
+  for (const auto& x : v) {
+    if (!x) return "never";
+    m = std::max(m, *x);
+  }
+  return fmt(m, 2);
+}
+
+/// One row per dataset: the robustness figures over seeds and evaluated robots.
+void track_life_table(std::ostringstream& md, const EvaluationSpec& eval, const ScenarioSpec& sc,
+                      const std::vector<RunOutcome>& runs) {
+  md << "Track life (per robot and seed; lost: NND < 20 %, RMS 3D > 5 m or never confirmed; false: a confirmed "
+        "track whose median 3D error over its life is > 2 m):\n\n| dataset | robot-runs | lost | first confirmed (s), median / max | "
+        "confirmations | deletions | false tracks | search (s) |"
+     << (sc.reacquire_after_s ? " re-acquired (s), median / max | <= 2 s |" : "") << "\n|---|---|---|---|---|---|---|---|"
+     << (sc.reacquire_after_s ? "---|---|" : "") << "\n";
+  for (const auto& ds : eval.datasets) {
+    std::vector<std::optional<double>> first, reacq;
+    std::vector<double> confirmations, deletions, search;
+    std::uint64_t lost = 0, false_tracks = 0, within = 0, n = 0;
+    for (const auto& r : runs) {
+      if (r.scenario != sc.name || r.dataset != ds.name) continue;
+      for (const auto& rb : r.robots) {
+        ++n;
+        lost += (rb.lost() || !r.status.ok()) ? 1 : 0;
+        first.push_back(rb.events.first_confirmed_s);
+        reacq.push_back(rb.events.reacquired_s);
+        within += rb.events.reacquired_s && *rb.events.reacquired_s <= 2.0 ? 1 : 0;
+        confirmations.push_back(double(rb.events.confirmations));
+        deletions.push_back(double(rb.events.deletions));
+        search.push_back(rb.events.search_s);
+        false_tracks += rb.events.false_tracks;
+      }
+    }
+    md << "| " << ds.name << " | " << n << " | " << lost << " | " << median_text(first) << " / " << max_text(first)
+       << " | " << fmt(spread(confirmations), 2) << " | " << fmt(spread(deletions), 2) << " | " << false_tracks
+       << " | " << fmt(spread(search), 1) << " |";
+    if (sc.reacquire_after_s) md << " " << median_text(reacq) << " / " << max_text(reacq) << " | " << within << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
 }  // namespace
 
 Status write_report(const EvaluationSpec& eval, const std::vector<RunOutcome>& runs, const std::string& out_dir) {
@@ -63,13 +119,17 @@ Status write_report(const EvaluationSpec& eval, const std::vector<RunOutcome>& r
     std::ofstream csv(fs::path(out_dir) / "results.csv");
     if (!csv) return Unavailable("cannot write " + out_dir + "/results.csv");
     csv << "scenario,dataset,seed,status,samples,mse_2d,mse_3d,mse_2d_truth,mse_3d_truth,nees,nees_in_band,"
-           "robot,nnd_percent,attempts,positives,wall_s\n";
+           "robot,nnd_percent,attempts,positives,wall_s,robot_rms_3d_truth,first_confirmed_s,confirmations,"
+           "deletions,false_tracks,search_s,reacquired_s,lost\n";
     for (const auto& r : runs)
       for (const auto& rb : r.robots)
         csv << r.scenario << ',' << r.dataset << ',' << r.seed << ',' << (r.status.ok() ? "ok" : "failed") << ','
             << r.samples << ',' << r.mse_2d << ',' << r.mse_3d << ',' << r.mse_2d_truth << ',' << r.mse_3d_truth << ','
             << r.nees << ',' << r.nees_in_band << ',' << rb.robot << ',' << rb.nnd() << ',' << rb.attempts << ','
-            << rb.positives << ',' << r.wall_seconds << '\n';
+            << rb.positives << ',' << r.wall_seconds << ',' << rb.rms_3d_truth << ','
+            << optional_text(rb.events.first_confirmed_s) << ',' << rb.events.confirmations << ','
+            << rb.events.deletions << ',' << rb.events.false_tracks << ',' << rb.events.search_s << ','
+            << optional_text(rb.events.reacquired_s) << ',' << (rb.lost() ? 1 : 0) << '\n';
   }
 
   std::ostringstream md;
@@ -123,6 +183,8 @@ Status write_report(const EvaluationSpec& eval, const std::vector<RunOutcome>& r
          << fmt(spread(band), 1) << " % | " << failed << " |\n";
       if (!first_error.empty()) md << "\n> " << ds.name << ": first failure: " << first_error << "\n\n";
     }
+    md << "\n";
+    track_life_table(md, eval, sc, runs);
     const std::string base = "plots/error_" + slug(sc.name);
     std::ofstream(fs::path(out_dir) / (base + ".svg")) << plot.to_svg();
     std::ofstream(fs::path(out_dir) / (base + "_truth.svg")) << plot_truth.to_svg();

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "mcdt/eval/track_events.hpp"
 #include "mcdt/status.hpp"
 
 namespace mcdt::eval {
@@ -40,6 +41,8 @@ struct ScenarioSpec {
   std::string fleet;  ///< absolute path
   Reference reference = Reference::kMeanPoint;
   double square_side = 3.0;
+  /// An occlusion ends here (s): the report gives each robot's re-acquisition time.
+  std::optional<double> reacquire_after_s;
 };
 
 struct DatasetSpec {
@@ -81,6 +84,11 @@ struct RobotScore {
   std::uint64_t attempts = 0;   ///< detector runs (frames on which detection was attempted)
   std::uint64_t positives = 0;  ///< runs that gave at least one person box
   double nnd() const { return attempts ? 100.0 * double(positives) / double(attempts) : 0.0; }
+  std::size_t samples = 0;      ///< confirmed track estimates scored
+  double rms_3d_truth = 0;      ///< RMS 3D error of its confirmed track against the truth, m (NaN: none)
+  TrackEvents events;           ///< its track life (eval/track_events.hpp)
+  /// Lost, the robustness criterion: NND below 20 %, RMS 3D above 5 m, or never confirmed.
+  bool lost() const;
 };
 
 /// One scenario x dataset x seed.

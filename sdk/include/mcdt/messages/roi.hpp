@@ -7,8 +7,9 @@
 namespace mcdt {
 
 struct RegionOfInterest {
-  /// Why this region was chosen: from a track, a fallback (whole image), or fixed.
-  enum class Origin { kTrack, kFallback, kFixed, kFullFrame };
+  /// Why this region was chosen: from a track, a fallback (whole image), fixed, or a
+  /// search window (no track to follow).
+  enum class Origin { kTrack, kFallback, kFixed, kFullFrame, kSearch };
   double x = 0, y = 0, width = 0, height = 0;  ///< full-image pixels, top-left origin
   Origin origin = Origin::kFullFrame;
   bool empty() const { return !(width > 0 && height > 0); }

@@ -19,6 +19,7 @@ struct SimulatedView {
   int image_width = 0;
   int image_height = 0;
   bool person_in_front = false;   ///< the whole person is in front of the camera
+  bool person_occluded = false;   ///< hidden from this camera (sim_world's occlusion schedule)
   geometry::BoundingBox person_box;  ///< true box, full-image pixels, NOT clipped to the image
   Eigen::Vector3d person_position = Eigen::Vector3d::Zero();  ///< true centroid, world
   geometry::Pose true_pose;       ///< the robot's true pose when the frame was taken
