@@ -48,15 +48,17 @@ nodes:
 
   # Steps 8-9: the next ROI from the prediction (a tentative or confirmed track). With no
   # track: one window of the camera's ground footprint per detector run, sized so a
-  # person of the prior height fills 37.5 % of it, nearest ground first (or nearest the
-  # lost track's last estimate); a teammate's detections start a tentative track here
-  # too, so this drone looks where its teammate sees the person.
+  # person of the prior height fills 37.5 % of it, from the image centre outward (where
+  # the formation points the camera; 50 seeds at 14 m / 12 m: median 1.3 s to the first
+  # confirmed track, 8.2 s nearest-ground-first, docs/results.md) or, after a loss, from
+  # the last estimate outward. A teammate's detections start a tentative track here too,
+  # so this drone looks where its teammate sees the person.
   - name: roi
     plugin: active_roi
     # k = 3 (paper Eqs. 1-2), and no taller than 3.33 x the predicted person: below 30 %
     # of the ROI the detector's chance falls (paper Sec. III-D, "an upper boundary for
     # desired ROI size").
-    params: {k_sigma: 3.0, max_height_factor: 3.33, search: footprint}
+    params: {k_sigma: 3.0, max_height_factor: 3.33, search: footprint, search_start: image_centre}
     inputs:
       track: tracker.track
       # the search moves to its next window once the detector has looked at this one

@@ -11,8 +11,10 @@ first_seed: 1
 scenarios:
   - {name: nominal, fleet: ../two_drones_moving.yaml, reference: square, square_side: 3.0}
   - {name: start at 14 m / 12 m, fleet: ../robustness/far_start.yaml, reference: square, square_side: 3.0}
-  - {name: one drone live, fleet: ../robustness/one_drone.yaml, reference: square, square_side: 3.0}
+  - {name: one drone live, fleet: ../robustness/one_drone.yaml, reference: square, square_side: 3.0, evaluate: [mav1]}
   - {name: false positives x5, fleet: ../robustness/false_positives_x5.yaml, reference: square, square_side: 3.0}
   - {name: occluded 40-45 s, fleet: ../robustness/occluded.yaml, reference: square, square_side: 3.0, reacquire_after_s: 45.0}
 datasets:
   - {name: Online, evaluate: [mav1, mav2]}
+  # the same, the search starting at the nearest ground instead of the image centre
+  - {name: search from nearest, overlay: ../robustness/search_from_nearest.yaml, evaluate: [mav1, mav2]}

@@ -49,6 +49,13 @@ NodeDescriptor ActiveRoiNode::describe() {
       .param(param_double("search_fill", 0.375, 0.05, 0.95,
                  "footprint search: a prior-height person at a window's range fills this share of its height"))
       .param(param_double("search_max_range_m", 40.0, 1.0, 1e4, "footprint search: farthest ground searched, m"))
+      .param(param_double("search_seed_radius_m", 3.0, 0.0, 1e4,
+                 "after a loss: search the windows within this of the last estimate first, m"))
+      .param(param_double("search_person_speed", 2.0, 0.0, 100.0,
+                 "after a loss: that radius grows at this walking speed since the last update, m/s"))
+      .param(ParamSpec{"search_start", ParamType::kString, std::string("nearest"), {}, {}, {"nearest", "image_centre"},
+                       {}, "footprint search without a lost track to start from: nearest ground first, or the windows "
+                           "nearest the image centre first (where the robot points its camera)"})
       .param(param_double("ground_z", 0.0, -1e4, 1e4, "footprint search: the ground plane's world height, m"))
       .param(param_double("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean, m"))
       .param(param_double("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev, m"))
@@ -77,13 +84,16 @@ Status ActiveRoiNode::open(const Params& p, const NodeContext& context) {
   lead_ = from_millis(p.get<double>("lead_time_ms"));
   lost_timeout_ = p.get<double>("lost_timeout_s");
   search_footprint_ = p.get<std::string>("search") == "footprint";
+  search_seed_radius_ = p.get<double>("search_seed_radius_m");
+  person_speed_ = p.get<double>("search_person_speed");
   geometry::SearchWindowOptions so;
   so.fill = p.get<double>("search_fill");
   so.aspect = options_.aspect;
   so.max_range = p.get<double>("search_max_range_m");
   so.ground_z = p.get<double>("ground_z");
   so.height = options_.height;
-  search_ = SearchCycle(so);
+  search_ = SearchCycle(so, p.get<std::string>("search_start") == "image_centre" ? geometry::SearchStart::kImageCentre
+                                                                                : geometry::SearchStart::kNearest);
   stats_ = {};
   return OkStatus();
 }
@@ -164,8 +174,10 @@ Status ActiveRoiNode::process(ProcessContext& ctx) {
 std::optional<RegionOfInterest> ActiveRoiNode::search_window(ProcessContext& ctx, const CameraInfo& cam,
                                                             const PoseWithCovariance& pose, const Track& track) {
   std::optional<SearchCycle::Seed> seed;
-  if (track.has_estimate && track.state.head<3>().allFinite())
-    seed = SearchCycle::Seed{track.track_id, track.state.head<3>()};
+  if (track.has_estimate && track.state.head<3>().allFinite()) {
+    const double elapsed = std::max(0.0, seconds(ctx.now() - track.last_update));
+    seed = SearchCycle::Seed{track.track_id, track.state.head<3>(), search_seed_radius_ + person_speed_ * elapsed};
+  }
   const Packet used = ctx.input("detections");
   const Detections* det = used.get<Detections>();
   auto w = search_.next(cam.intrinsics, pose.pose, cam.mount, seed, det, det ? used.stamp().capture_time : 0);

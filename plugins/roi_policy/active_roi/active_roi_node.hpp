@@ -77,6 +77,7 @@ class ActiveRoiNode : public Node {
   TimeNs lead_ = 0;
   double lost_timeout_ = 3.0;
   bool search_footprint_ = false;
+  double search_seed_radius_ = 3.0, person_speed_ = 2.0;
   SearchCycle search_;
   Stats stats_;
 };

@@ -40,8 +40,15 @@ Result<std::optional<geometry::ImageRect>> SearchCycle::next(const geometry::Cam
   if (!windows) return windows.status();
   if (windows->empty()) return std::optional<geometry::ImageRect>{};
   const auto order =
-      geometry::search_order(*windows, seed ? std::optional<Eigen::Vector3d>(seed->position) : std::nullopt);
-  held_ = (*windows)[order[step_ % order.size()]].rect;
+      geometry::search_order(*windows, seed ? std::optional<Eigen::Vector3d>(seed->position) : std::nullopt, start_);
+  std::size_t reach = order.size();
+  if (seed) {
+    reach = 1;
+    while (reach < order.size() &&
+           ((*windows)[order[reach]].ground - seed->position).head<2>().norm() <= seed->radius)
+      ++reach;
+  }
+  held_ = (*windows)[order[step_ % reach]].rect;
   return held_;
 }
 

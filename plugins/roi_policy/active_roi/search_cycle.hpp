@@ -8,7 +8,8 @@
 // one window per detector run. (The detector starts its next frame when its result is
 // out, before the ROI that result leads to: each window but the first is looked at once.)
 // Until a detector output has been seen (none wired, or none yet) the cycle moves on at
-// every call. A new seed (another lost track) restarts the cycle.
+// every call. A new seed (another lost track) restarts the cycle; a seeded cycle keeps to
+// the windows within the seed's radius, which the caller grows at walking speed.
 
 #include <cstdint>
 #include <optional>
@@ -26,9 +27,14 @@ class SearchCycle {
   struct Seed {
     std::uint64_t id = 0;  ///< restart the cycle when this changes
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    /// How far the person can be from `position` by now (m): the cycle keeps to the
+    /// windows whose ground point is this close (at least the nearest one).
+    double radius = 1e9;
   };
 
-  explicit SearchCycle(geometry::SearchWindowOptions options = {}) : options_(options) {}
+  explicit SearchCycle(geometry::SearchWindowOptions options = {},
+                       geometry::SearchStart start = geometry::SearchStart::kNearest)
+      : options_(options), start_(start) {}
 
   /// The window to look at now. `used` is the latest detector output (nullptr: none
   /// wired, or none yet) and `used_capture` its capture time. Fails on bad geometry
@@ -47,6 +53,7 @@ class SearchCycle {
   bool new_run(const Detections* used, TimeNs used_capture);
 
   geometry::SearchWindowOptions options_;
+  geometry::SearchStart start_ = geometry::SearchStart::kNearest;
   std::optional<geometry::ImageRect> held_;
   bool seen_any_ = false;
   TimeNs last_seen_capture_ = 0;

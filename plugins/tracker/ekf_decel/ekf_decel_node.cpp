@@ -423,7 +423,9 @@ void EkfDecelNode::publish(ProcessContext& ctx, double t, TimeNs capture) {
     track.time = capture;
     track.last_update = 0;
   }
-  const Stamp out_stamp{track.time, ++out_seq_, robot_id_};
+  // In search the last estimate keeps its own time; the packet is as new as the message
+  // (what follows it, the search ROI, must not look stale).
+  const Stamp out_stamp{filter_ ? track.time : capture, ++out_seq_, robot_id_};
   ctx.emit("track", std::move(track), out_stamp);
 }
 

@@ -99,6 +99,7 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
       else if (ref == "square") sc.reference = Reference::kSquare;
       else return InvalidArgument(where(path, s["reference"]) + ": reference must be mean_point or square, got '" + ref + "'");
       if (s["square_side"]) sc.square_side = s["square_side"].as<double>();
+      for (const auto& r : s["evaluate"]) sc.evaluate.push_back(r.as<std::string>());
       if (s["reacquire_after_s"]) {
         sc.reacquire_after_s = s["reacquire_after_s"].as<double>();
         if (!(*sc.reacquire_after_s >= 0) || !std::isfinite(*sc.reacquire_after_s))
@@ -140,8 +141,10 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
   return spec;
 }
 
-RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset,
+RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset_in,
                    std::uint64_t seed, const FlightFiles& flight, const std::vector<std::string>& plugin_dirs) {
+  DatasetSpec dataset = dataset_in;
+  if (!scenario.evaluate.empty()) dataset.evaluate = scenario.evaluate;
   RunOutcome out;
   out.scenario = scenario.name;
   out.dataset = dataset.name;

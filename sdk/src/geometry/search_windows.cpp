@@ -140,6 +140,7 @@ Result<std::vector<SearchWindow>> search_windows(const CameraIntrinsics& K, cons
       w.ground = g ? *g : band->ground;
       w.range = horizontal_distance(w.ground, cam);
       w.person_px = person_pixels(K, pose, mount, w.ground, o.height.mean).value_or(band->person_px);
+      w.centre_offset_px = std::hypot(x + 0.5 * width - 0.5 * W, top + 0.5 * height - 0.5 * H);
       out.push_back(w);
     }
     if (top <= 0) break;
@@ -153,12 +154,16 @@ Result<std::vector<SearchWindow>> search_windows(const CameraIntrinsics& K, cons
 }
 
 std::vector<std::size_t> search_order(const std::vector<SearchWindow>& windows,
-                                      const std::optional<Eigen::Vector3d>& seed) {
+                                      const std::optional<Eigen::Vector3d>& seed, SearchStart start) {
   std::vector<std::size_t> order(windows.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   if (seed && seed->allFinite()) {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return horizontal_distance(windows[a].ground, *seed) < horizontal_distance(windows[b].ground, *seed);
+    });
+  } else if (start == SearchStart::kImageCentre) {
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return windows[a].centre_offset_px < windows[b].centre_offset_px;
     });
   }
   return order;

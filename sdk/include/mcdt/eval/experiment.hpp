@@ -12,6 +12,8 @@
 ///   seeds: 10
 ///   scenarios:
 ///     - {name: moving, fleet: ../two_drones_moving.yaml, reference: square, square_side: 3.0}
+///     - {name: one drone, fleet: ../robustness/one_drone.yaml, evaluate: [mav1]}   # its robots
+///     - {name: occluded, fleet: ../robustness/occluded.yaml, reacquire_after_s: 45}
 ///   datasets:
 ///     - {name: Online, evaluate: [mav1, mav2]}
 ///     - {name: No SPBC, overlay: ../ablations/no_spbc.yaml, evaluate: [mav1, mav2]}
@@ -43,6 +45,9 @@ struct ScenarioSpec {
   double square_side = 3.0;
   /// An occlusion ends here (s): the report gives each robot's re-acquisition time.
   std::optional<double> reacquire_after_s;
+  /// The robots scored in this scenario when its fleet has other robots than the
+  /// datasets' `evaluate` (a one-drone fleet); empty: the dataset's.
+  std::vector<std::string> evaluate;
 };
 
 struct DatasetSpec {

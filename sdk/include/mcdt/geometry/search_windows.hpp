@@ -64,7 +64,12 @@ struct SearchWindow {
   Eigen::Vector3d ground = Eigen::Vector3d::Zero();  ///< ground point at the window's centre column and range
   double range = 0;             ///< horizontal camera -> `ground` distance, m
   double person_px = 0;         ///< a prior-height person at `ground`, px
+  double centre_offset_px = 0;  ///< from the window's centre to the image centre, px
 };
+
+/// Where an unseeded search begins: the nearest ground (the image bottom), or the image
+/// centre (where the robot points its camera: a formation faces the person).
+enum class SearchStart { kNearest, kImageCentre };
 
 /// The windows, nearest band first, each band from the image centre outward. Empty when no ground is in
 /// view within max_range. Fails on bad input (intrinsics, pose, options).
@@ -74,8 +79,9 @@ Result<std::vector<SearchWindow>> search_windows(const CameraIntrinsics& K, cons
 
 /// Indices of `windows` in visiting order: by horizontal distance of their ground point
 /// from `seed` (the last estimate of a lost track, a teammate's track), nearest first;
-/// without a seed, in the given (nearest band first) order.
+/// without a seed, in the given (nearest band first) order, or by centre_offset_px.
 std::vector<std::size_t> search_order(const std::vector<SearchWindow>& windows,
-                                      const std::optional<Eigen::Vector3d>& seed);
+                                      const std::optional<Eigen::Vector3d>& seed,
+                                      SearchStart start = SearchStart::kNearest);
 
 }  // namespace mcdt::geometry
