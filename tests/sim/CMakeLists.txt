@@ -1,5 +1,6 @@
 mcdt_add_gtest(mcdt_sim_nodes_test
   SOURCES sim_world_test.cpp sim_ssd_test.cpp detector_noise_test.cpp link_test.cpp formation_test.cpp
+          track_events_test.cpp
   LIBRARIES mcdt_sim_world_nodes mcdt_sim_ssd_nodes mcdt_link_nodes mcdt_formation_nodes)
 
 # End to end with the built plugins (MCDT_PLUGIN_DIR): they must be built first.

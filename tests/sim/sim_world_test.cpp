@@ -177,3 +177,28 @@ TEST(SimWorld, RejectsBadParameters) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SimWorld, OcclusionsHideThePersonFromTheScheduledRobotsOnly) {
+  // Robot 2 from 1 s to 2 s, everyone from 3 s to 3.5 s.
+  auto r = open_world({{"robot_ids", std::vector<double>{1, 2}},
+                       {"occlusions", std::vector<double>{1.0, 2.0, 2, 3.0, 3.5, 0}}});
+  for (int k = 0; k <= 160; ++k) tick(r, 0.025 * k);
+  for (const auto& p : r.outputs("view")) {
+    const double t = mcdt::seconds(p.stamp().capture_time);
+    const std::uint32_t id = p.stamp().robot_id;
+    const bool expected = (id == 2 && t >= 1.0 && t < 2.0) || (t >= 3.0 && t < 3.5);
+    EXPECT_EQ(p.get<mcdt::SimulatedView>()->person_occluded, expected) << "robot " << id << " t " << t;
+    EXPECT_TRUE(p.get<mcdt::SimulatedView>()->person_in_front);
+  }
+  // Bad schedules say which triple and why.
+  auto bad = NodeRunner::create<mcdt::sim::SimWorldNode>();
+  auto st = bad.open({{"occlusions", std::vector<double>{1.0, 2.0, 0, 5.0, 4.0, 1}}});
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("triple 1"), std::string::npos) << st.message();
+  EXPECT_FALSE(bad.open({{"occlusions", std::vector<double>{1.0, 2.0}}}).ok());
+  EXPECT_FALSE(bad.open({{"occlusions", std::vector<double>{1.0, 2.0, 1.5}}}).ok());
+}
+
+}  // namespace
