@@ -77,8 +77,10 @@ TEST(EvaluationReport, WritesTablesPlotsMapsAndOneSelfContainedPage) {
   EXPECT_FALSE(fs::exists(fs::path(dir) / "maps/moving_no_spbc_seed2.svg")) << "a failed run has no map";
 
   const std::string html = slurp(fs::path(dir) / "index.html");
-  // Tables: the scenario's, one per run in the drill-down, the two of the configuration.
-  EXPECT_EQ(count(html, "<table>"), 1u + 4u + 2u);
+  // Tables: the scenario's and its track life, one per run in the drill-down, the two of
+  // the configuration.
+  EXPECT_EQ(count(html, "<table>"), 2u + 4u + 2u);
+  EXPECT_NE(html.find("first confirmed (s), median / max"), std::string::npos);
   EXPECT_NE(html.find("<td>Online</td><td>0.015 ± 0.007</td>"), std::string::npos) << "mean ± sd of the two seeds";
   EXPECT_NE(html.find("failed: no initialized track estimate"), std::string::npos);
   // Images: 2 error plots; per seed a separation plot and a map per run that ran; 3 of the 5 frames.

@@ -31,8 +31,8 @@ NodeDescriptor ActiveRoiNode::describe() {
       .input<CameraInfo>("camera", "intrinsics, mount and image size (latest)")
       .optional_input<BiasEstimate>("bias", "self-position offset; the pose used is position - offset (latest)")
       .optional_input<Detections>("detections",
-                                  "this robot's detector output (latest): search moves to the next window once "
-                                  "the detector has looked at the current one")
+                                  "this robot's detector output (latest): the search moves one window per new "
+                                  "detector output")
       .output<RegionOfInterest>("roi", "where the detector should look next, full-image pixels")
       .param(param_double("lead_time_ms", 0.0, 0.0, 60000.0,
                  "predict the track to now + this: when the ROI will be used, ms (0: the detector starts its next "
