@@ -5,6 +5,6 @@ target_link_libraries(mcdt_progress PUBLIC mcdt::sdk PRIVATE fmt::fmt)
 target_compile_options(mcdt_progress PRIVATE -Wall -Wextra)
 
 # The `mcdt` command line tool: run, validate, plugins, inspect, eval.
-add_executable(mcdt main.cpp eval_command.cpp report_command.cpp)
+add_executable(mcdt main.cpp eval_command.cpp report_command.cpp robot_command.cpp launch_command.cpp)
 target_link_libraries(mcdt PRIVATE mcdt_progress mcdt::sdk CLI11::CLI11 fmt::fmt spdlog::spdlog)
 target_compile_options(mcdt PRIVATE -Wall -Wextra)

@@ -5,7 +5,10 @@
 //   mcdt validate FILE [--overlay FILE]... [--plugin-path DIR]...
 //   mcdt plugins [--plugin-path DIR]...
 //   mcdt inspect TYPE [--plugin-path DIR]...
+//   mcdt run FLEET --robot NAME [--domain D] [--team T] [--epoch UNIX_S] ...   (robot_command.hpp)
+//   mcdt launch FLEET [--duration S] [--log-dir DIR] [-- RUN OPTIONS]        (launch_command.hpp)
 //   mcdt eval FILE [--seeds N] [--jobs J] [--out DIR] [--duration S] [--scenario NAME]... [--dataset NAME]...
+//             [--overlay FILE]...
 //
 // Exit codes: 0 success; 1 usage, configuration or lookup error (nothing ran);
 // 2 the run started and failed.
@@ -34,8 +37,10 @@
 #include <mcdt/version.hpp>
 
 #include "eval_command.hpp"
+#include "launch_command.hpp"
 #include "progress.hpp"
 #include "report_command.hpp"
+#include "robot_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -265,7 +270,7 @@ void print_summary(const mcdt::RunSummary& s) {
 }
 
 int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_t> seed, std::optional<double> duration,
-            const std::string& mode, const std::string& report_dir) {
+            const std::string& mode, const std::string& report_dir, mcdt::cli::RobotArgs& robot) {
   auto reg = std::make_shared<mcdt::PluginRegistry>();
   if (!load_plugins(*reg, c)) return 1;
   mcdt::Diagnostics diags;
@@ -276,6 +281,11 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
     return 1;
   }
   if (!apply_overlays(*spec, *reg, c)) return 1;
+  if (robot.active())
+    if (mcdt::Status st = mcdt::cli::make_robot_process(*spec, *reg, robot, mode); !st.ok()) {
+      fmt::print(stderr, "error: --robot {}: {}\n", robot.robot, st.message());
+      return 1;
+    }
   mcdt::EngineOptions opts;
   opts.load_default_plugins = false;  // already in `reg`
   opts.seed = seed;
@@ -309,6 +319,7 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   g_engine = &e;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  mcdt::cli::wait_for_fleet_start(robot);
   mcdt::RunSummary summary = e.run();
   g_engine = nullptr;
   std::signal(SIGINT, SIG_DFL);
@@ -369,6 +380,8 @@ int main(int argc, char** argv) {
   run->add_option("--report", report_dir, "Write top-down maps (SVG) of a simulated fleet run into DIR")
       ->type_name("DIR");
   add_common(run, common);
+  mcdt::cli::RobotArgs robot_args;
+  mcdt::cli::add_robot_options(run, robot_args);
 
   auto* validate = app.add_subcommand("validate", "Only load and validate a file; print every diagnostic");
   validate->add_option("FILE", file, "Pipeline or fleet YAML file")->required();
@@ -396,8 +409,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   eval->add_option("--scenario", eval_args.scenarios, "Only this scenario; repeatable")->allow_extra_args(false);
   eval->add_option("--dataset", eval_args.datasets, "Only this dataset; repeatable")->allow_extra_args(false);
+  eval->add_option("--overlay", eval_args.overlays, "Apply this overlay to every run (before the dataset's); repeatable")
+      ->allow_extra_args(false);
   eval->add_option("--plugin-path,-P", eval_args.plugin_paths, "Also load plugins from DIR; repeatable")
       ->allow_extra_args(false);
+
+  mcdt::cli::LaunchArgs launch_args;
+  auto* launch = mcdt::cli::add_launch_command(app, launch_args);
 
   try {
     app.parse(argc, argv);
@@ -407,10 +425,11 @@ int main(int argc, char** argv) {
   mcdt::set_log_level(verbose ? mcdt::LogLevel::kDebug : quiet ? mcdt::LogLevel::kError : mcdt::LogLevel::kWarning);
   spdlog::set_pattern("[%l] %v");
 
-  if (*run) return cmd_run(file, common, seed, duration, mode, report_dir);
+  if (*run) return cmd_run(file, common, seed, duration, mode, report_dir, robot_args);
   if (*validate) return cmd_validate(file, common);
   if (*plugins) return cmd_plugins(common);
   if (*inspect) return cmd_inspect(type, common);
   if (*eval) return mcdt::cli::run_eval(eval_args);
+  if (*launch) return mcdt::cli::run_launch(launch_args);
   return 1;
 }
