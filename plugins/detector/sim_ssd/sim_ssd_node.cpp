@@ -103,7 +103,7 @@ Status SimSsdNode::process(ProcessContext& ctx) {
   const double u_score = uni(rng);
   ++stats_.runs;
 
-  if (view->person_in_front) {
+  if (view->person_in_front && !view->person_occluded) {
     const auto& gt = view->person_box;
     const double vt = std::max(gt.top, T), vb = std::min(gt.bottom, B);
     const double vl = std::max(gt.left, L), vr = std::min(gt.right, R);

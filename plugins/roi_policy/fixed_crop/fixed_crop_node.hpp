@@ -21,6 +21,7 @@
 #include <mcdt/descriptor.hpp>
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/roi.hpp>
 #include <mcdt/messages/track.hpp>
@@ -35,6 +36,7 @@ class FixedCropNode : public Node {
   static constexpr Input<PoseWithCovariance> kPose{"pose"};
   static constexpr Input<CameraInfo> kCamera{"camera"};
   static constexpr Input<BiasEstimate> kBias{"bias"};
+  static constexpr Input<Detections> kDetections{"detections"};
   static constexpr Output<RegionOfInterest> kRoi{"roi"};
   static NodeDescriptor describe();
   Status open(const Params& params, const NodeContext& context) override;

@@ -2,6 +2,7 @@
 
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/roi.hpp>
 #include <mcdt/messages/track.hpp>
@@ -15,6 +16,7 @@ NodeDescriptor FullFrameNode::describe() {
       .input(kPose, "unused (same ports as active_roi)")
       .input(kCamera, "image size (latest)")
       .optional_input(kBias, "unused (same ports as active_roi)")
+      .optional_input(kDetections, "unused (same ports as active_roi)")
       .output(kRoi, "the whole image, origin kFullFrame");
 }
 

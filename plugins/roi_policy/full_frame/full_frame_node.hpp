@@ -18,6 +18,7 @@
 #include <mcdt/descriptor.hpp>
 #include <mcdt/messages/camera_info.hpp>
 #include <mcdt/messages/command.hpp>
+#include <mcdt/messages/detections.hpp>
 #include <mcdt/messages/pose.hpp>
 #include <mcdt/messages/roi.hpp>
 #include <mcdt/messages/track.hpp>
@@ -32,6 +33,7 @@ class FullFrameNode : public Node {
   static constexpr Input<PoseWithCovariance> kPose{"pose"};
   static constexpr Input<CameraInfo> kCamera{"camera"};
   static constexpr Input<BiasEstimate> kBias{"bias"};
+  static constexpr Input<Detections> kDetections{"detections"};
   static constexpr Output<RegionOfInterest> kRoi{"roi"};
   static NodeDescriptor describe();
   Status process(ProcessContext& ctx) override;

@@ -16,6 +16,7 @@
 #include <mcdt/node.hpp>
 
 #include "flight_log.hpp"
+#include "occlusion_schedule.hpp"
 #include "person_motion.hpp"
 #include "robot_model.hpp"
 
@@ -39,6 +40,8 @@ namespace mcdt::sim {
 /// `record_flight` writes every robot's true pose per tick to a CSV at close;
 /// `replay_flight` flies a recorded flight instead of following the commands (the
 /// paper's offline datasets re-ran the estimation on the online flight's data).
+/// `occlusions` hides the person from given cameras over given intervals (the view says
+/// person_occluded; sim_ssd then finds no person, false positives go on).
 class SimWorldNode : public Node {
  public:
   // Ports (port.hpp): declared in describe(), read and written in process().
@@ -70,9 +73,10 @@ class SimWorldNode : public Node {
   std::optional<FlightLog> replay_;
   std::string record_path_;
   FlightLog record_;
+  OcclusionSchedule occlusions_;
   std::vector<std::uint32_t> publish_ids_;
   double epoch_unix_s_ = 0;
-  TimeNs last_tick_ = 0;
+  TimeNs last_tick_ = 0, first_tick_ = 0;
   bool started_ = false;
 };
 

@@ -37,6 +37,10 @@ constexpr double kChi3Low = 0.2158, kChi3High = 9.3484;
 
 }  // namespace
 
+bool RobotScore::lost() const {
+  return nnd() < 20.0 || !(rms_3d_truth <= 5.0) || !events.first_confirmed_s;
+}
+
 Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
   YAML::Node root;
   try {
@@ -70,6 +74,12 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
       else if (ref == "square") sc.reference = Reference::kSquare;
       else return InvalidArgument(where(path, s["reference"]) + ": reference must be mean_point or square, got '" + ref + "'");
       if (s["square_side"]) sc.square_side = s["square_side"].as<double>();
+      for (const auto& r : s["evaluate"]) sc.evaluate.push_back(r.as<std::string>());
+      if (s["reacquire_after_s"]) {
+        sc.reacquire_after_s = s["reacquire_after_s"].as<double>();
+        if (!(*sc.reacquire_after_s >= 0) || !std::isfinite(*sc.reacquire_after_s))
+          return InvalidArgument(where(path, s["reacquire_after_s"]) + ": reacquire_after_s must be a time >= 0, s");
+      }
       spec.scenarios.push_back(sc);
     }
     for (const auto& d : root["datasets"]) {
@@ -106,8 +116,10 @@ Result<EvaluationSpec> load_evaluation_file(const std::string& path) {
   return spec;
 }
 
-RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset,
+RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, const DatasetSpec& dataset_in,
                    std::uint64_t seed, const FlightFiles& flight, const std::vector<std::string>& plugin_dirs) {
+  DatasetSpec dataset = dataset_in;
+  if (!scenario.evaluate.empty()) dataset.evaluate = scenario.evaluate;
   RunOutcome out;
   out.scenario = scenario.name;
   out.dataset = dataset.name;
@@ -161,9 +173,11 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
   }
   Engine& e = **engine;
 
+  TrackEventOptions event_options;
+  event_options.reacquire_after_s = scenario.reacquire_after_s;
   RunRecorder recorder;
   const RecorderPorts ports{eval.truth_port, eval.track_port, eval.detections_port};
-  if (Status st = recorder.attach(e, dataset.evaluate, ports); !st.ok()) {
+  if (Status st = recorder.attach(e, dataset.evaluate, ports, event_options); !st.ok()) {
     out.status = st;
     return out;
   }
@@ -182,8 +196,10 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
     truth.push_back(g ? *g : Eigen::Vector3d::Constant(std::nan("")));
   }
   out.robots.resize(dataset.evaluate.size());
-  for (std::size_t i = 0; i < dataset.evaluate.size(); ++i)
+  for (std::size_t i = 0; i < dataset.evaluate.size(); ++i) {
     out.robots[i] = {dataset.evaluate[i], recorder.attempts(int(i)), recorder.positives(int(i))};
+    out.robots[i].events = recorder.events(int(i));
+  }
   out.trace = recorder.trace(0);
   out.samples = estimates.size();
   if (estimates.empty()) {
@@ -214,6 +230,16 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
                                   : double(std::count_if(nees.begin(), nees.end(), [](double v) {
                                       return v >= kChi3Low && v <= kChi3High;
                                     })) / double(nees.size());
+  std::vector<double> sum_sq(out.robots.size(), 0.0);
+  for (std::size_t k = 0; k < estimates.size(); ++k) {
+    const auto r = std::size_t(recorder.estimates()[k].robot);
+    sum_sq[r] += tru.errors_3d[k] * tru.errors_3d[k];
+    ++out.robots[r].samples;
+  }
+  for (std::size_t i = 0; i < out.robots.size(); ++i) {
+    RobotScore& rb = out.robots[i];
+    rb.rms_3d_truth = rb.samples ? std::sqrt(sum_sq[i] / double(rb.samples)) : std::nan("");
+  }
   for (std::size_t k = 0; k < estimates.size(); ++k) {
     const auto& est = recorder.estimates()[k];
     if (est.robot != 0) continue;

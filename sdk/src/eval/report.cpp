@@ -23,13 +23,18 @@ Status write_file(const fs::path& path, const std::string& text) {
 Status write_csv(const std::vector<RunOutcome>& runs, const fs::path& path) {
   std::ostringstream csv;
   csv << "scenario,dataset,seed,status,samples,mse_2d,mse_3d,mse_2d_truth,mse_3d_truth,nees,nees_in_band,"
-         "robot,nnd_percent,attempts,positives,wall_s\n";
+         "robot,nnd_percent,attempts,positives,wall_s,robot_rms_3d_truth,first_confirmed_s,confirmations,"
+         "deletions,false_tracks,search_s,reacquired_s,lost\n";
+  auto optional_text = [](const std::optional<double>& v) { return v ? report::fixed(*v) : std::string(); };
   for (const auto& r : runs)
     for (const auto& rb : r.robots)
       csv << r.scenario << ',' << r.dataset << ',' << r.seed << ',' << (r.status.ok() ? "ok" : "failed") << ','
           << r.samples << ',' << r.mse_2d << ',' << r.mse_3d << ',' << r.mse_2d_truth << ',' << r.mse_3d_truth << ','
           << r.nees << ',' << r.nees_in_band << ',' << rb.robot << ',' << rb.nnd() << ',' << rb.attempts << ','
-          << rb.positives << ',' << r.wall_seconds << '\n';
+          << rb.positives << ',' << r.wall_seconds << ',' << rb.rms_3d_truth << ','
+          << optional_text(rb.events.first_confirmed_s) << ',' << rb.events.confirmations << ','
+          << rb.events.deletions << ',' << rb.events.false_tracks << ',' << rb.events.search_s << ','
+          << optional_text(rb.events.reacquired_s) << ',' << (rb.lost() ? 1 : 0) << '\n';
   return write_file(path, csv.str());
 }
 
@@ -79,6 +84,7 @@ Status write_report(const EvaluationSpec& eval, const std::vector<RunOutcome>& r
   for (const auto& s : sections) {
     md += "## " + s.name + " (" + s.reference + ")\n\n" + markdown_table(s.table);
     for (const auto& f : s.failures) md += "\n> " + f + "\n\n";
+    md += "\n" + report::track_life_text() + "\n\n" + markdown_table(s.life);
     MCDT_RETURN_IF_ERROR(write_file(out / s.plot_file, s.error.to_svg()));
     MCDT_RETURN_IF_ERROR(write_file(out / s.plot_truth_file, s.error_truth.to_svg()));
     md += "\n![" + s.name + "](" + s.plot_file + ")\n\n![" + s.name + " truth](" + s.plot_truth_file + ")\n\n";

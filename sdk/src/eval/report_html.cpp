@@ -209,6 +209,7 @@ Status write_html(const EvaluationSpec& eval, const std::vector<RunOutcome>& run
                   "<code>results.csv</code></p>\n";
   for (const auto& s : sections) {
     h += "<h2>" + escape(s.name) + " (" + escape(s.reference) + ")</h2>\n" + html_table(s.table);
+    h += "<p>" + escape(track_life_text()) + "</p>\n" + html_table(s.life);
     for (const auto& f : s.failures) h += "<p class=\"failure\">" + escape(f) + "</p>\n";
     h += image(out / s.plot_file, s.error.title) + image(out / s.plot_truth_file, s.error_truth.title);
     h += drill_down(eval, runs, out, s.name);

@@ -1,5 +1,6 @@
 #include "report_sections.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -108,6 +109,68 @@ std::string summary_text(const EvaluationSpec& eval, std::size_t runs) {
          "(3 = consistent) and the share of samples in the two-sided 95 % chi²(3) band.";
 }
 
+namespace {
+
+std::string optional_fixed(const std::optional<double>& v) { return v ? fixed(*v, 2) : "never"; }
+
+/// The median of the values, "never" ones (nullopt) counted as larger than all.
+std::string median_text(std::vector<std::optional<double>> v) {
+  if (v.empty()) return "n/a";
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a && (!b || *a < *b); });
+  return optional_fixed(v[(v.size() - 1) / 2]);
+}
+
+std::string max_text(const std::vector<std::optional<double>>& v) {
+  if (v.empty()) return "n/a";
+  double m = 0;
+  for (const auto& x : v) {
+    if (!x) return "never";
+    m = std::max(m, *x);
+  }
+  return fixed(m, 2);
+}
+
+/// One row per dataset: the track-life figures over seeds and evaluated robots.
+Table track_life_table(const EvaluationSpec& eval, const ScenarioSpec& sc, const std::vector<RunOutcome>& runs) {
+  Table t;
+  t.header = {"dataset", "robot-runs", "lost", "first confirmed (s), median / max", "confirmations", "deletions",
+              "false tracks", "search (s)"};
+  if (sc.reacquire_after_s) t.header.insert(t.header.end(), {"re-acquired (s), median / max", "<= 2 s"});
+  for (const auto& ds : eval.datasets) {
+    std::vector<std::optional<double>> first, reacq;
+    std::vector<double> confirmations, deletions, search;
+    std::uint64_t lost = 0, false_tracks = 0, within = 0, n = 0;
+    for (const auto& r : runs) {
+      if (r.scenario != sc.name || r.dataset != ds.name) continue;
+      for (const auto& rb : r.robots) {
+        ++n;
+        lost += (rb.lost() || !r.status.ok()) ? 1 : 0;
+        first.push_back(rb.events.first_confirmed_s);
+        reacq.push_back(rb.events.reacquired_s);
+        within += rb.events.reacquired_s && *rb.events.reacquired_s <= 2.0 ? 1 : 0;
+        confirmations.push_back(double(rb.events.confirmations));
+        deletions.push_back(double(rb.events.deletions));
+        search.push_back(rb.events.search_s);
+        false_tracks += rb.events.false_tracks;
+      }
+    }
+    std::vector<std::string> row = {ds.name, std::to_string(n), std::to_string(lost),
+                                    median_text(first) + " / " + max_text(first), fmt(spread(confirmations), 2),
+                                    fmt(spread(deletions), 2), std::to_string(false_tracks), fmt(spread(search), 1)};
+    if (sc.reacquire_after_s) row.insert(row.end(), {median_text(reacq) + " / " + max_text(reacq), std::to_string(within)});
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string track_life_text() {
+  return "Track life, per robot and seed: lost = NND < 20 %, RMS 3D > 5 m or never confirmed; false = a confirmed "
+         "track whose median 3D error over its life is > 2 m; mean ± sd of confirmations, deletions (confirmed tracks "
+         "that ended) and time in search.";
+}
+
 std::vector<ScenarioSection> build_sections(const EvaluationSpec& eval, const std::vector<RunOutcome>& runs) {
   std::vector<ScenarioSection> out;
   for (const auto& sc : eval.scenarios) {
@@ -130,6 +193,7 @@ std::vector<ScenarioSection> build_sections(const EvaluationSpec& eval, const st
           s.error_truth.series.push_back({ds.name, r.time, r.error_3d_truth});
         }
     }
+    s.life = track_life_table(eval, sc, runs);
     s.plot_file = "plots/error_" + slug(sc.name) + ".svg";
     s.plot_truth_file = "plots/error_" + slug(sc.name) + "_truth.svg";
     out.push_back(std::move(s));

@@ -20,12 +20,16 @@ struct Table {
 struct ScenarioSection {
   std::string name, reference;  ///< reference: "fitted square" / "mean point"
   Table table;
+  Table life;  ///< the track life per dataset (track_events.hpp), over robots and seeds
   std::vector<std::string> failures;  ///< "<dataset>: first failure: ..."
   LinePlot error, error_truth;
   std::string plot_file, plot_truth_file;  ///< relative to the output folder
 };
 
 std::vector<ScenarioSection> build_sections(const EvaluationSpec& eval, const std::vector<RunOutcome>& runs);
+
+/// What the track-life table's columns mean (one paragraph).
+std::string track_life_text();
 
 /// The table of one run's own figures (the drill-down).
 Table run_table(const RunOutcome& run);

@@ -10,8 +10,10 @@
 
 namespace mcdt::eval {
 
-Status RunRecorder::attach(Engine& engine, const std::vector<std::string>& robots, const RecorderPorts& ports) {
+Status RunRecorder::attach(Engine& engine, const std::vector<std::string>& robots, const RecorderPorts& ports,
+                           const TrackEventOptions& events) {
   robots_ = robots;
+  events_.assign(robots.size(), TrackEventCounter(events));
   attempts_.assign(robots.size(), 0);
   positives_.assign(robots.size(), 0);
   MCDT_RETURN_IF_ERROR(engine.subscribe(ports.truth, [this](const Packet& p) {
@@ -29,6 +31,7 @@ Status RunRecorder::attach(Engine& engine, const std::vector<std::string>& robot
   for (std::size_t i = 0; i < robots.size(); ++i) {
     MCDT_RETURN_IF_ERROR(engine.subscribe(robots[i] + "/" + ports.track, [this, i](const Packet& p) {
       const auto* t = p.get<Track>();
+      if (t) events_[i].add(*t, truth_at(t->time));
       if (!t || !t->initialized) return;
       estimates_.push_back({seconds(t->time), int(i), t->state.head<3>(), t->covariance.topLeftCorner<3, 3>()});
     }));

@@ -12,6 +12,8 @@
 ///   seeds: 10
 ///   scenarios:
 ///     - {name: moving, fleet: ../two_drones_moving.yaml, reference: square, square_side: 3.0}
+///     - {name: one drone, fleet: ../robustness/one_drone.yaml, evaluate: [mav1]}   # its robots
+///     - {name: occluded, fleet: ../robustness/occluded.yaml, reacquire_after_s: 45}
 ///   datasets:
 ///     - {name: Online, evaluate: [mav1, mav2]}
 ///     - {name: No SPBC, overlay: ../ablations/no_spbc.yaml, evaluate: [mav1, mav2]}
@@ -29,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "mcdt/eval/track_events.hpp"
 #include "mcdt/eval/run_recorder.hpp"
 #include "mcdt/status.hpp"
 
@@ -41,6 +44,11 @@ struct ScenarioSpec {
   std::string fleet;  ///< absolute path
   Reference reference = Reference::kMeanPoint;
   double square_side = 3.0;
+  /// An occlusion ends here (s): the report gives each robot's re-acquisition time.
+  std::optional<double> reacquire_after_s;
+  /// The robots scored in this scenario when its fleet has other robots than the
+  /// datasets' `evaluate` (a one-drone fleet); empty: the dataset's.
+  std::vector<std::string> evaluate;
 };
 
 struct DatasetSpec {
@@ -85,6 +93,11 @@ struct RobotScore {
   std::uint64_t attempts = 0;   ///< detector runs (frames on which detection was attempted)
   std::uint64_t positives = 0;  ///< runs that gave at least one person box
   double nnd() const { return attempts ? 100.0 * double(positives) / double(attempts) : 0.0; }
+  std::size_t samples = 0;      ///< confirmed track estimates scored
+  double rms_3d_truth = 0;      ///< RMS 3D error of its confirmed track against the truth, m (NaN: none)
+  TrackEvents events;           ///< its track life (eval/track_events.hpp)
+  /// Lost, the robustness criterion: NND below 20 %, RMS 3D above 5 m, or never confirmed.
+  bool lost() const;
 };
 
 /// One scenario x dataset x seed.

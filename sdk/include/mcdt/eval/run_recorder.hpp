@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "mcdt/eval/track_events.hpp"
 #include "mcdt/stamp.hpp"
 #include "mcdt/status.hpp"
 
@@ -67,20 +68,24 @@ class RunRecorder {
     Eigen::Matrix3d covariance;
   };
 
-  /// Subscribes; an error when a port does not exist (names it).
-  Status attach(Engine& engine, const std::vector<std::string>& robots, const RecorderPorts& ports);
+  /// Subscribes; an error when a port does not exist (names it). Each robot's track life
+  /// is counted with `events` (track_events.hpp).
+  Status attach(Engine& engine, const std::vector<std::string>& robots, const RecorderPorts& ports,
+                const TrackEventOptions& events = {});
 
   const std::vector<Estimate>& estimates() const { return estimates_; }
   /// The truth nearest time t; nullopt before any.
   std::optional<Eigen::Vector3d> truth_at(TimeNs t) const;
   std::uint64_t attempts(int robot) const { return attempts_[robot]; }
   std::uint64_t positives(int robot) const { return positives_[robot]; }
+  TrackEvents events(int robot) const { return events_[std::size_t(robot)].events(); }
   /// The trace with robot `robot`'s estimate; the reference is left for the caller.
   RunTrace trace(int robot) const;
 
  private:
   std::vector<std::string> robots_;
   std::vector<std::uint64_t> attempts_, positives_;
+  std::vector<TrackEventCounter> events_;
   std::vector<Estimate> estimates_;
   std::vector<std::pair<TimeNs, Eigen::Vector3d>> truth_;
   std::vector<RobotPath> paths_;
