@@ -50,6 +50,49 @@ Result<PipelineSpec> load_config_string(const std::string& yaml, const std::stri
 Status apply_overlay_file(PipelineSpec& spec, const std::string& overlay_path, const PluginRegistry& registry,
                           Diagnostics& diags);
 
+class ValidatedPipeline;
+
+/// Checks a spec (executors, node names and types, parameters, ports and their types,
+/// input policies, feedback, cycles) against the plugins in `registry`, collecting every
+/// error in `diags`; on success the parameters are normalised with defaults filled in and
+/// the "default" executor exists. The only way to make a ValidatedPipeline.
+Result<ValidatedPipeline> validate_pipeline(PipelineSpec spec, const PluginRegistry& registry, Diagnostics& diags);
+
+/// A PipelineSpec that passed validate_pipeline() against a registry: what the engine
+/// runs. It guarantees: node names are unique, valid and qualified; every node's type
+/// is registered and its parameters are exactly the declared ones, checked and
+/// normalised (an int given for a double is a double); every executor a node names is
+/// declared and "default" exists; every input port is declared by the node's type, every
+/// producer node and output port exists with the same message type, every required
+/// input is connected; policies and their numbers are consistent; every cycle passes a
+/// feedback edge. The graph can only be read; run settings (mode, seed, duration) may
+/// still change, and so much is checked again.
+class ValidatedPipeline {
+ public:
+  const PipelineSpec& spec() const { return spec_; }
+  const PipelineSpec& operator*() const { return spec_; }
+  const PipelineSpec* operator->() const { return &spec_; }
+
+  void set_mode(SchedulerMode mode) { spec_.mode = mode; }
+  void set_seed(std::uint64_t seed) { spec_.seed = seed; }
+  /// Fails (and keeps the old one) unless `duration` > 0.
+  Status set_duration(TimeNs duration);
+
+  /// Whether the spec declared the "default" executor itself (in YAML, or in code) rather
+  /// than validation adding it: the engine then keeps its thread count.
+  bool declares_default_executor() const { return declares_default_executor_; }
+
+  /// Gives the spec back, to change and validate again.
+  PipelineSpec release() && { return std::move(spec_); }
+
+ private:
+  ValidatedPipeline(PipelineSpec spec, bool declares_default)
+      : spec_(std::move(spec)), declares_default_executor_(declares_default) {}
+  friend Result<ValidatedPipeline> validate_pipeline(PipelineSpec, const PluginRegistry&, Diagnostics&);
+  PipelineSpec spec_;
+  bool declares_default_executor_ = false;
+};
+
 /// Checks a spec built in code (ports, types, cycles, parameters) and fills in default
 /// parameters; used by the loaders and by Engine::from_spec.
 Status validate_spec(PipelineSpec& spec, const PluginRegistry& registry, Diagnostics& diags);

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "mcdt/config.hpp"
 #include "mcdt/diagnostics.hpp"
 #include "mcdt/packet.hpp"
 #include "mcdt/pipeline_spec.hpp"
@@ -90,7 +91,12 @@ class Engine {
 
   static Result<std::unique_ptr<Engine>> from_file(const std::string& path, EngineOptions options = {});
   static Result<std::unique_ptr<Engine>> from_string(const std::string& yaml, EngineOptions options = {});
-  /// Runs a spec with nodes from `registry` (shared: it must outlive the nodes).
+  /// Runs a validated pipeline (config.hpp) with nodes from `registry`, the registry it
+  /// was validated against (shared: it must outlive the nodes). Not checked again.
+  static Result<std::unique_ptr<Engine>> from_spec(ValidatedPipeline pipeline,
+                                                   std::shared_ptr<PluginRegistry> registry,
+                                                   EngineOptions options = {});
+  /// A spec built in code: validate_pipeline(), then the above.
   static Result<std::unique_ptr<Engine>> from_spec(PipelineSpec spec,
                                                    std::shared_ptr<PluginRegistry> registry,
                                                    EngineOptions options = {});

@@ -426,6 +426,24 @@ Status validate_spec_impl(PipelineSpec& spec, const PluginRegistry& registry, Di
 
 }  // namespace config_detail
 
+Result<ValidatedPipeline> validate_pipeline(PipelineSpec spec, const PluginRegistry& registry, Diagnostics& diags) {
+  // A "default" entry without a source mark in a spec from a file is one an earlier
+  // validation added (the validated spec of a file given back and changed).
+  bool declares_default = false;
+  for (const auto& e : spec.executors)
+    if (e.name == "default" && (e.mark.line > 0 || spec.file.empty())) declares_default = true;
+  Status st = config_detail::validate_spec_impl(spec, registry, diags, nullptr);
+  if (!st.ok()) return st;
+  return ValidatedPipeline(std::move(spec), declares_default);
+}
+
+Status ValidatedPipeline::set_duration(TimeNs duration) {
+  if (duration <= 0)
+    return InvalidArgument("duration must be positive, got " + std::to_string(seconds(duration)) + " s");
+  spec_.duration = duration;
+  return OkStatus();
+}
+
 Status validate_spec(PipelineSpec& spec, const PluginRegistry& registry, Diagnostics& diags) {
   return config_detail::validate_spec_impl(spec, registry, diags, nullptr);
 }

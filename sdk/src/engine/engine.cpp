@@ -492,21 +492,25 @@ Engine::~Engine() = default;
 Result<std::unique_ptr<Engine>> Engine::from_spec(PipelineSpec spec, std::shared_ptr<PluginRegistry> registry,
                                                   EngineOptions options) {
   if (!registry) return InvalidArgument("Engine::from_spec: the plugin registry is null");
-  if (options.mode) spec.mode = *options.mode;
-  if (options.seed) spec.seed = *options.seed;
-  if (options.duration) spec.duration = *options.duration;
-  // "default" runs on hardware_concurrency() threads unless the pipeline sets it: an
-  // entry the loader inserted (no source mark, spec from a file) does not count.
-  bool default_set = false;
-  for (const auto& e : spec.executors)
-    if (e.name == "default" && (e.mark.line > 0 || spec.file.empty())) default_set = true;
   Diagnostics diags;
-  Status st = validate_spec(spec, *registry, diags);
-  if (!st.ok()) {
+  auto pipeline = validate_pipeline(std::move(spec), *registry, diags);
+  if (!pipeline) {
     std::string text = diags.str();
-    return Status(st.code(), st.message() + (text.empty() ? "" : "\n" + text));
+    return Status(pipeline.status().code(), pipeline.status().message() + (text.empty() ? "" : "\n" + text));
   }
-  auto rt = engine_detail::Runtime::build(std::move(spec), std::move(registry), default_set);
+  return from_spec(std::move(*pipeline), std::move(registry), std::move(options));
+}
+
+Result<std::unique_ptr<Engine>> Engine::from_spec(ValidatedPipeline pipeline, std::shared_ptr<PluginRegistry> registry,
+                                                  EngineOptions options) {
+  if (!registry) return InvalidArgument("Engine::from_spec: the plugin registry is null");
+  if (options.mode) pipeline.set_mode(*options.mode);
+  if (options.seed) pipeline.set_seed(*options.seed);
+  if (options.duration)
+    if (Status st = pipeline.set_duration(*options.duration); !st.ok()) return st.with_context("EngineOptions");
+  // "default" runs on hardware_concurrency() threads unless the pipeline declares it.
+  const bool default_set = pipeline.declares_default_executor();
+  auto rt = engine_detail::Runtime::build(std::move(pipeline).release(), std::move(registry), default_set);
   if (!rt) return rt.status();
   auto impl = std::make_unique<Impl>();
   impl->rt = std::move(*rt);
