@@ -87,7 +87,7 @@ std::string num(double d) {
 }
 
 /// Applies --overlay files in order; prints their diagnostics.
-bool apply_overlays(mcdt::PipelineSpec& spec, const mcdt::PluginRegistry& reg, const Common& c) {
+bool apply_overlays(mcdt::ValidatedPipeline& spec, const mcdt::PluginRegistry& reg, const Common& c) {
   for (const auto& o : c.overlays) {
     mcdt::Diagnostics d;
     mcdt::Status st = mcdt::apply_overlay_file(spec, o, reg, d);
@@ -115,14 +115,14 @@ int cmd_validate(const std::string& file, const Common& c) {
     return 1;
   }
   if (!apply_overlays(*spec, reg, c)) return 1;
+  const mcdt::PipelineSpec& s = spec->spec();
   std::size_t edges = 0;
-  for (const auto& n : spec->nodes) edges += n.inputs.size();
+  for (const auto& n : s.nodes) edges += n.inputs.size();
   fmt::print("{}: OK: {} '{}', {} nodes, {} edges, {} mode\n", file,
-             std::any_of(spec->nodes.begin(), spec->nodes.end(), [](const mcdt::NodeSpec& n) { return n.robot_id != 0; })
+             std::any_of(s.nodes.begin(), s.nodes.end(), [](const mcdt::NodeSpec& n) { return n.robot_id != 0; })
                  ? "fleet"
                  : "pipeline",
-             spec->name,
-             spec->nodes.size(), edges, mcdt::to_string(spec->mode));
+             s.name, s.nodes.size(), edges, mcdt::to_string(s.mode));
   return 0;
 }
 
@@ -214,7 +214,7 @@ int cmd_inspect(const std::string& type, const Common& c) {
     std::string def = p.default_value ? mcdt::to_string(*p.default_value) : "(required)";
     std::string range = param_range(p);
     fmt::print("  {:<{}}  {:<11}  default {:<10}{}  {}\n", p.name, wp, mcdt::to_string(p.type), def,
-               range.empty() ? "" : "  " + range, p.doc);
+               range.empty() ? "" : "  " + range, p.description);
   }
   return 0;
 }

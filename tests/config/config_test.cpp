@@ -1,5 +1,6 @@
 // YAML loading: the bad corpus (every error with file:line:col), good files, fleets,
-// did-you-mean, and validate_spec on specs built in code.
+// did-you-mean, validate_pipeline on specs built in code, overrides and overlays, and
+// the Diagnostic record.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -20,7 +21,7 @@ bool contains(const std::string& s, const std::string& sub) { return s.find(sub)
 std::string data(const std::string& rel) { return std::string(MCDT_TEST_DATA_DIR) + "/" + rel; }
 
 struct Loaded {
-  mcdt::Result<mcdt::PipelineSpec> spec = mcdt::Internal("not loaded");
+  mcdt::Result<mcdt::ValidatedPipeline> spec = mcdt::Internal("not loaded");
   mcdt::Diagnostics diags;
 };
 
@@ -46,15 +47,15 @@ const std::map<std::string, std::vector<std::string>> kBad = {
      {"unknown_plugin.yaml:6:13: error: node 'gain' (plugin 'fake_gian'): unknown node type 'fake_gian'; did you "
       "mean 'fake_gain'? Known node types: fake_blob_source, fake_camera,"}},
     {"bad_param_range.yaml",
-     {"bad_param_range.yaml:8:13: error: node 'gain' (plugin 'fake_gain'): parameter 'gain' expected a number in "
+     {"bad_param_range.yaml:8:13: error: node 'gain' (plugin 'fake_gain'): parameter 'gain': expected a number in "
       "[-10, 10], got 30"}},
     {"bad_param_type.yaml",
-     {"bad_param_type.yaml:6:14: error: node 'source' (plugin 'fake_source'): parameter 'count' expected an integer "
+     {"bad_param_type.yaml:6:14: error: node 'source' (plugin 'fake_source'): parameter 'count': expected an integer "
       ">= 0, got a number 2.5",
-      "bad_param_type.yaml:7:13: error: node 'source' (plugin 'fake_source'): parameter 'rate' expected a number in "
+      "bad_param_type.yaml:7:13: error: node 'source' (plugin 'fake_source'): parameter 'rate': expected a number in "
       "[0.1, 1000], got a string \"fast\""}},
     {"bad_param_choice.yaml",
-     {"bad_param_choice.yaml:7:20: error: node 'gain' (plugin 'fake_gain'): parameter 'mode' expected one of "
+     {"bad_param_choice.yaml:7:20: error: node 'gain' (plugin 'fake_gain'): parameter 'mode': expected one of "
       "\"linear\", \"square\", got \"cubic\""}},
     {"unknown_param.yaml",
      {"unknown_param.yaml:8:7: error: node 'gain' (plugin 'fake_gain'): unknown parameter 'gian'; did you mean "
@@ -63,10 +64,13 @@ const std::map<std::string, std::vector<std::string>> kBad = {
      {"missing_required_param.yaml:5:5: error: node 'thresh' (plugin 'fake_required'): missing required parameter "
       "'threshold' of type double (score threshold)"}},
     {"bad_list_size.yaml",
-     {"bad_list_size.yaml:8:16: error: node 'gain' (plugin 'fake_gain'): parameter 'weights' expected a list of "
+     {"bad_list_size.yaml:8:16: error: node 'gain' (plugin 'fake_gain'): parameter 'weights': expected a list of "
       "numbers of length 3 >= 0, got a list of length 2"}},
+    {"bad_int_list.yaml",
+     {"bad_int_list.yaml:8:12: error: node 'gain' (plugin 'fake_gain'): parameter 'ids': expected a list of "
+      "integers in [0, 100], got a number 2.5 at index 1"}},
     {"nan_param.yaml",
-     {"nan_param.yaml:8:13: error: node 'gain' (plugin 'fake_gain'): parameter 'gain' expected a number in [-10, "
+     {"nan_param.yaml:8:13: error: node 'gain' (plugin 'fake_gain'): parameter 'gain': expected a number in [-10, "
       "10] (finite), got nan"}},
     {"negative_rate.yaml",
      {"negative_rate.yaml:5:14: error: node 'source' (plugin 'fake_source'): tick_hz: expected a number > 0, got "
@@ -119,9 +123,9 @@ const std::map<std::string, std::vector<std::string>> kBad = {
     {"multiple_errors.yaml",
      {"multiple_errors.yaml:5:14: error: node 'source' (plugin 'fake_source'): tick_hz: expected a number > 0, "
       "got 0",
-      "multiple_errors.yaml:8:20: error: node 'gain' (plugin 'fake_gain'): parameter 'gain' expected a number in "
+      "multiple_errors.yaml:8:20: error: node 'gain' (plugin 'fake_gain'): parameter 'gain': expected a number in "
       "[-10, 10], got 11",
-      "multiple_errors.yaml:8:30: error: node 'gain' (plugin 'fake_gain'): parameter 'mode' expected one of",
+      "multiple_errors.yaml:8:30: error: node 'gain' (plugin 'fake_gain'): parameter 'mode': expected one of",
       "multiple_errors.yaml:9:18: error: node 'gain' (plugin 'fake_gain'): input 'in': node 'source' "
       "(fake_source) has no output 'outt'; did you mean 'out'?",
       "multiple_errors.yaml:11:13: error: node 'sink' (plugin 'fake_snk'): unknown node type 'fake_snk'; did you "
@@ -134,7 +138,7 @@ const std::map<std::string, std::vector<std::string>> kBad = {
       "robot 'mav1': node 'camera' (fake_camera) has no parameter 'fxx'; did you mean 'fx'?",
       "fleet_bad_override.yaml:11:7: error: override 'cmera.fx' of robot 'mav1': unknown node 'cmera' in ",
       "did you mean 'camera'?",
-      "fleet_bad_override.yaml:12:18: error: node 'mav1/camera' (plugin 'fake_camera'): parameter 'fy' expected a "
+      "fleet_bad_override.yaml:12:18: error: node 'mav1/camera' (plugin 'fake_camera'): parameter 'fy': expected a "
       "number in [1, 1e+05], got -3"}},
     {"fleet_missing_pipeline.yaml",
      {"fleet_missing_pipeline.yaml:5:15: error: cannot open '", "no_such_robot.yaml': No such file or directory"}},
@@ -188,7 +192,7 @@ TEST(Config, MultipleErrorsAreAllCollected) {
 TEST(Config, GoodPipelineLoads) {
   Loaded l = load(data("good/pipeline.yaml"));
   ASSERT_TRUE(l.spec.ok()) << l.diags.str();
-  const mcdt::PipelineSpec& s = *l.spec;
+  const mcdt::PipelineSpec& s = l.spec->spec();
   EXPECT_EQ(s.name, "good");
   EXPECT_EQ(s.mode, mcdt::SchedulerMode::kDeterministic);
   EXPECT_EQ(s.seed, 42u);
@@ -218,6 +222,7 @@ TEST(Config, GoodPipelineLoads) {
   EXPECT_EQ(g->params.get<std::vector<double>>("weights"), (std::vector<double>{0.5, 1, 2}));
   EXPECT_FALSE(g->params.get<bool>("enabled"));
   EXPECT_EQ(g->params.get<std::vector<std::string>>("tags"), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(g->params.get<std::vector<std::int64_t>>("ids"), (std::vector<std::int64_t>{3, 40}));
   ASSERT_EQ(g->inputs.size(), 2u);
   EXPECT_EQ(g->inputs[0].port, "in");
   EXPECT_EQ(g->inputs[0].from_node, "source");
@@ -250,20 +255,20 @@ TEST(Config, GoodPipelineLoads) {
 TEST(Config, DefaultsAreFilledIn) {
   Loaded l = load(data("good/feedback.yaml"));
   ASSERT_TRUE(l.spec.ok()) << l.diags.str();
-  const mcdt::NodeSpec* src = l.spec->find_node("source");
+  const mcdt::NodeSpec* src = (*l.spec)->find_node("source");
   EXPECT_EQ(src->params.get<double>("rate"), 10.0);
   EXPECT_EQ(src->params.get<std::int64_t>("count"), 0);
-  const mcdt::NodeSpec* pol = l.spec->find_node("policy");
+  const mcdt::NodeSpec* pol = (*l.spec)->find_node("policy");
   EXPECT_EQ(pol->params.get<std::vector<double>>("weights"), (std::vector<double>{1, 1, 1}));
   EXPECT_EQ(pol->params.get<std::string>("mode"), "linear");
-  EXPECT_EQ(l.spec->seed, 0u);
-  EXPECT_FALSE(l.spec->duration.has_value());
+  EXPECT_EQ((*l.spec)->seed, 0u);
+  EXPECT_FALSE((*l.spec)->duration.has_value());
 }
 
 TEST(Config, FeedbackEdgeBreaksTheCycle) {
   Loaded l = load(data("good/feedback.yaml"));
   ASSERT_TRUE(l.spec.ok()) << l.diags.str();
-  const mcdt::NodeSpec* fuse = l.spec->find_node("fuse");
+  const mcdt::NodeSpec* fuse = (*l.spec)->find_node("fuse");
   ASSERT_EQ(fuse->inputs.size(), 2u);
   EXPECT_TRUE(fuse->inputs[1].feedback);
   EXPECT_EQ(fuse->inputs[1].policy, mcdt::InputPolicy::kLatest);
@@ -274,7 +279,7 @@ TEST(Config, FeedbackEdgeBreaksTheCycle) {
 TEST(Config, FleetExpansion) {
   Loaded l = load(data("good/fleet.yaml"));
   ASSERT_TRUE(l.spec.ok()) << l.diags.str();
-  const mcdt::PipelineSpec& s = *l.spec;
+  const mcdt::PipelineSpec& s = l.spec->spec();
   EXPECT_EQ(s.name, "two_drones");
   EXPECT_EQ(s.seed, 7u);  // the fleet's, not the robot file's 99
   EXPECT_EQ(s.mode, mcdt::SchedulerMode::kDeterministic);
@@ -318,7 +323,7 @@ TEST(Config, StringInputAndSyntaxErrorMark) {
   mcdt::Diagnostics d;
   auto ok = mcdt::load_config_string("pipeline: s\nnodes:\n  - {name: a, plugin: fake_source}\n", "<mem>", reg, d);
   ASSERT_TRUE(ok.ok()) << d.str();
-  EXPECT_EQ(ok->nodes.size(), 1u);
+  EXPECT_EQ((*ok)->nodes.size(), 1u);
   mcdt::Diagnostics d2;
   auto bad = mcdt::load_config_string("pipeline: s\nnodes: [\n", "<mem>", reg, d2);
   ASSERT_FALSE(bad.ok());
@@ -363,7 +368,7 @@ TEST(Config, PluginPathsAreRelativeToTheFile) {
   EXPECT_FALSE(contains(d.str(), "unknown node type")) << d.str();
 }
 
-// --- validate_spec on specs built in code ---
+// --- validate_pipeline on specs built in code ---
 
 mcdt::NodeSpec node(const std::string& name, const std::string& type) {
   mcdt::NodeSpec n;
@@ -390,16 +395,18 @@ TEST(ValidateSpec, CodeBuiltSpecGetsDefaultsAndExecutor) {
   g.params.set("gain", std::int64_t{2});
   spec.nodes.push_back(g);
   mcdt::Diagnostics d;
-  mcdt::Status st = mcdt::validate_spec(spec, reg, d);
-  ASSERT_TRUE(st.ok()) << d.str();
-  EXPECT_EQ(spec.executors.at(0).name, "default");
-  EXPECT_EQ(spec.nodes[1].params.get<double>("gain"), 2.0);
-  EXPECT_EQ(spec.nodes[1].params.get<std::string>("mode"), "linear");
-  EXPECT_EQ(spec.nodes[0].params.get<double>("rate"), 10.0);
+  auto v = mcdt::validate_pipeline(spec, reg, d);
+  ASSERT_TRUE(v.ok()) << d.str();
+  const mcdt::PipelineSpec& checked = v->spec();
+  EXPECT_EQ(checked.executors.at(0).name, "default");
+  EXPECT_EQ(checked.nodes[1].params.get<double>("gain"), 2.0);
+  EXPECT_EQ(checked.nodes[1].params.get<std::string>("mode"), "linear");
+  EXPECT_EQ(checked.nodes[0].params.get<double>("rate"), 10.0);
   // Idempotent: a validated spec validates again unchanged.
   mcdt::Diagnostics d2;
-  EXPECT_TRUE(mcdt::validate_spec(spec, reg, d2).ok()) << d2.str();
-  EXPECT_EQ(spec.executors.size(), 1u);
+  auto again = mcdt::validate_pipeline(checked, reg, d2);
+  ASSERT_TRUE(again.ok()) << d2.str();
+  EXPECT_EQ(again->spec().executors.size(), 1u);
 }
 
 TEST(ValidateSpec, CollectsAllErrors) {
@@ -422,11 +429,11 @@ TEST(ValidateSpec, CollectsAllErrors) {
   spec.nodes.push_back(c);
   spec.nodes.push_back(node("src", "fake_source"));
   mcdt::Diagnostics d;
-  mcdt::Status st = mcdt::validate_spec(spec, reg, d);
+  mcdt::Status st = mcdt::validate_pipeline(spec, reg, d).status();
   ASSERT_FALSE(st.ok());
   const std::string all = d.str();
   EXPECT_TRUE(contains(all, "cycle not broken by a feedback edge: a -> b -> a")) << all;
-  EXPECT_TRUE(contains(all, "parameter 'gain' expected a number in [-10, 10], got 99")) << all;
+  EXPECT_TRUE(contains(all, "parameter 'gain': expected a number in [-10, 10], got 99")) << all;
   EXPECT_TRUE(contains(all, "unknown executor 'nope'")) << all;
   EXPECT_TRUE(contains(all, "unknown node 'ghost'")) << all;
   EXPECT_TRUE(contains(all, "duplicate node name 'src'")) << all;
@@ -441,12 +448,12 @@ TEST(ValidateSpec, SelfLoopIsACycle) {
   g.inputs.push_back(edge("in", "g"));
   spec.nodes.push_back(g);
   mcdt::Diagnostics d;
-  ASSERT_FALSE(mcdt::validate_spec(spec, reg, d).ok());
+  ASSERT_FALSE(mcdt::validate_pipeline(spec, reg, d).ok());
   EXPECT_TRUE(contains(d.str(), "cycle not broken by a feedback edge: g -> g")) << d.str();
   // Marked feedback, the same edge is fine.
   spec.nodes[0].inputs[0].feedback = true;
   mcdt::Diagnostics d2;
-  EXPECT_TRUE(mcdt::validate_spec(spec, reg, d2).ok()) << d2.str();
+  EXPECT_TRUE(mcdt::validate_pipeline(spec, reg, d2).ok()) << d2.str();
 }
 
 TEST(DidYouMean, Suggestions) {
@@ -461,11 +468,11 @@ TEST(DidYouMean, Suggestions) {
 
 TEST(Diagnostics, Format) {
   mcdt::Diagnostics d;
-  d.error({"f.yaml", 3, 7}, "parameter 'score' expected a number in [0, 1], got 3", "det", "sim_ssd");
+  d.error({"f.yaml", 3, 7}, "parameter 'score': expected a number in [0, 1], got 3", "det", "sim_ssd");
   d.warning({"f.yaml", 0, 0}, "just so");
   d.error({}, "no place");
   EXPECT_EQ(d.all()[0].str(),
-            "f.yaml:3:7: error: node 'det' (plugin 'sim_ssd'): parameter 'score' expected a number in [0, 1], got 3");
+            "f.yaml:3:7: error: node 'det' (plugin 'sim_ssd'): parameter 'score': expected a number in [0, 1], got 3");
   EXPECT_EQ(d.all()[1].str(), "f.yaml: warning: just so");
   EXPECT_EQ(d.all()[2].str(), "error: no place");
   EXPECT_TRUE(d.has_errors());
@@ -476,3 +483,135 @@ TEST(Diagnostics, Format) {
 }
 
 }  // namespace
+
+// --- overrides: one implementation for fleets and overlays ---
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("mcdt_cfg_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return (dir / name).string();
+}
+
+std::size_t count(const std::string& s, const std::string& sub) {
+  std::size_t n = 0;
+  for (auto pos = s.find(sub); pos != std::string::npos; pos = s.find(sub, pos + 1)) ++n;
+  return n;
+}
+
+// A fleet override's value is checked where it is written (the fleet file), once, and is
+// not applied: the robot keeps its pipeline's value.
+TEST(Overrides, FleetValueIsCheckedWhereWritten) {
+  Loaded l = load(data("bad/fleet_bad_override.yaml"));
+  ASSERT_FALSE(l.spec.ok());
+  const std::string all = l.diags.str();
+  EXPECT_EQ(count(all, "parameter 'fy'"), 1u) << all;
+  EXPECT_TRUE(contains(all, "fleet_bad_override.yaml:12:18: error: node 'mav1/camera' (plugin 'fake_camera'): "
+                            "parameter 'fy': expected a number in [1, 1e+05], got -3"))
+      << all;
+}
+
+// The same value in an overlay gets the same check and the same message; a failed
+// overlay leaves the pipeline as it was.
+TEST(Overrides, OverlayValueIsCheckedLikeAFleetOverride) {
+  mcdt::PluginRegistry reg;
+  reg.add_static(config_test::fake_manifest(), "<config_test>");
+  mcdt::Diagnostics d;
+  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
+  ASSERT_TRUE(fleet.ok()) << d.str();
+  const std::string overlay = write_temp("bad_overlay.yaml",
+                                         "overlay: bad\noverrides:\n  \"*/camera.fy\": -3\n  \"mav1/det.gain\": 2\n");
+  mcdt::Diagnostics od;
+  mcdt::Status st = mcdt::apply_overlay_file(*fleet, overlay, reg, od);
+  ASSERT_FALSE(st.ok());
+  const std::string all = od.str();
+  EXPECT_TRUE(contains(all, "bad_overlay.yaml:3:18: error: node 'mav1/camera' (plugin 'fake_camera'): "
+                            "parameter 'fy': expected a number in [1, 1e+05], got -3"))
+      << all;
+  EXPECT_EQ(count(all, "parameter 'fy'"), 1u) << all;  // once, not once per robot
+  EXPECT_EQ((*fleet)->find_node("mav1/det")->params.get<double>("gain"), 3.0);  // unchanged
+}
+
+TEST(Overrides, OverlayChangesTypeAndParametersInAnyOrder) {
+  mcdt::PluginRegistry reg;
+  reg.add_static(config_test::fake_manifest(), "<config_test>");
+  mcdt::Diagnostics d;
+  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
+  ASSERT_TRUE(fleet.ok()) << d.str();
+  const std::string overlay = write_temp(
+      "swap.yaml", "overlay: swap\noverrides:\n  \"*/det.mode\": square\n  \"*/det.plugin\": fake_gain\n"
+                   "  \"mav2/camera.fx\": 900\n");
+  mcdt::Diagnostics od;
+  ASSERT_TRUE(mcdt::apply_overlay_file(*fleet, overlay, reg, od).ok()) << od.str();
+  EXPECT_EQ((*fleet)->find_node("mav1/det")->params.get<std::string>("mode"), "square");
+  EXPECT_EQ((*fleet)->find_node("mav1/det")->params.get<double>("gain"), 1.0);  // reset by the type change
+  EXPECT_EQ((*fleet)->find_node("mav2/camera")->params.get<double>("fx"), 900.0);
+  EXPECT_EQ((*fleet)->find_node("mav1/camera")->params.get<double>("fx"), 1482.0);
+}
+
+TEST(Overrides, UnknownNodeListsTheNodes) {
+  mcdt::PluginRegistry reg;
+  reg.add_static(config_test::fake_manifest(), "<config_test>");
+  mcdt::Diagnostics d;
+  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
+  ASSERT_TRUE(fleet.ok()) << d.str();
+  const std::string overlay = write_temp("typo.yaml", "overlay: t\noverrides:\n  \"mav1/cmera.fx\": 1\n");
+  mcdt::Diagnostics od;
+  ASSERT_FALSE(mcdt::apply_overlay_file(*fleet, overlay, reg, od).ok());
+  EXPECT_TRUE(contains(od.str(), "typo.yaml:3:3: error: override 'mav1/cmera.fx': unknown node 'mav1/cmera' in "))
+      << od.str();
+  EXPECT_TRUE(contains(od.str(), "did you mean 'mav1/camera'? Its nodes: world/bus,")) << od.str();
+}
+
+// --- ValidatedPipeline ---
+
+TEST(ValidatedPipeline, GivesTheSpecBackToChangeAndValidateAgain) {
+  mcdt::PluginRegistry reg;
+  reg.add_static(config_test::fake_manifest());
+  mcdt::PipelineSpec spec;
+  spec.nodes.push_back(node("src", "fake_source"));
+  mcdt::Diagnostics d;
+  auto v = mcdt::validate_pipeline(spec, reg, d);
+  ASSERT_TRUE(v.ok()) << d.str();
+  EXPECT_FALSE(v->declares_default_executor());
+  mcdt::PipelineSpec changed = std::move(*v).release();
+  changed.nodes[0].params.set("rate", 5000.0);
+  mcdt::Diagnostics d2;
+  auto again = mcdt::validate_pipeline(std::move(changed), reg, d2);
+  ASSERT_FALSE(again.ok());
+  EXPECT_TRUE(contains(d2.str(), "parameter 'rate': expected a number in [0.1, 1000], got 5000")) << d2.str();
+}
+
+TEST(ValidatedPipeline, DurationMustStayPositive) {
+  mcdt::PluginRegistry reg;
+  reg.add_static(config_test::fake_manifest());
+  mcdt::PipelineSpec spec;
+  spec.nodes.push_back(node("src", "fake_source"));
+  mcdt::Diagnostics d;
+  auto v = mcdt::validate_pipeline(spec, reg, d);
+  ASSERT_TRUE(v.ok()) << d.str();
+  EXPECT_FALSE(v->set_duration(0).ok());
+  EXPECT_FALSE((*v)->duration.has_value());
+  EXPECT_TRUE(v->set_duration(mcdt::from_seconds(2.0)).ok());
+  EXPECT_EQ(*(*v)->duration, 2 * mcdt::kNsPerSecond);
+}
+
+// --- Diagnostic records ---
+
+TEST(DiagnosticRecord, FormattedOnceInAFixedOrder) {
+  auto d = mcdt::Diagnostic::error(mcdt::SourceMark{"f.yaml", 3, 7})
+               .for_node("det", "sim_ssd")
+               .about("input 'roi'")
+               .saying("unknown node 'rio'")
+               .suggest("rio", {"roi", "camera"})
+               .listing("Its nodes", {"roi", "camera"})
+               .with_note("One more sentence")
+               .with_fix("fix it");
+  EXPECT_EQ(d.str(),
+            "f.yaml:3:7: error: node 'det' (plugin 'sim_ssd'): input 'roi': unknown node 'rio'; did you mean "
+            "'roi'? Its nodes: roi, camera. One more sentence; fix it");
+  auto e = mcdt::Diagnostic::warning({}).about("tick_hz").expecting("a number > 0").but_got("-5");
+  EXPECT_EQ(e.str(), "warning: tick_hz: expected a number > 0, got -5");
+  auto f = mcdt::Diagnostic::error({}).saying("no types").listing("Known node types", {});
+  EXPECT_EQ(f.message(), "no types. Known node types: none");
+}

@@ -29,7 +29,7 @@ struct FakeSource : Nop {
   }
 };
 
-/// fake_gain: in (trigger), optional bias; out; gain [-10, 10], mode, weights[3], label.
+/// fake_gain: in (trigger), optional bias; out; gain [-10, 10], mode, weights[3], tags, ids.
 struct FakeGain : Nop {
   static NodeDescriptor describe() {
     return NodeDescriptor("fake_gain", NodeKind::kFilter, "Scales.")
@@ -40,7 +40,8 @@ struct FakeGain : Nop {
         .param({"mode", ParamType::kString, std::string("linear"), {}, {}, {"linear", "square"}, {}, "law"})
         .param({"weights", ParamType::kDoubleList, std::vector<double>{1, 1, 1}, 0.0, {}, {}, 3, "weights"})
         .param({"enabled", ParamType::kBool, true, {}, {}, {}, {}, "on/off"})
-        .param({"tags", ParamType::kStringList, std::vector<std::string>{}, {}, {}, {}, {}, "labels"});
+        .param({"tags", ParamType::kStringList, std::vector<std::string>{}, {}, {}, {}, {}, "labels"})
+        .param(ParamSpec::IntList("ids").def({1, 2}).range(0, 100).doc("class ids"));
   }
 };
 

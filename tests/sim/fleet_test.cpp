@@ -33,12 +33,13 @@ Trace run_fleet(const std::string& file, double duration, std::uint64_t seed,
   EXPECT_TRUE(spec.ok()) << diags.str();
   if (!spec) return trace;
   if (!overlay.empty()) EXPECT_TRUE(mcdt::apply_overlay_file(*spec, kPipelines + overlay, *registry, diags).ok()) << diags.str();
-  if (edit) edit(*spec);
+  mcdt::PipelineSpec changed = std::move(*spec).release();  // validated again by from_spec
+  if (edit) edit(changed);
   mcdt::EngineOptions options;
   options.load_default_plugins = false;
   options.seed = seed;
   options.duration = mcdt::from_seconds(duration);
-  auto engine = mcdt::Engine::from_spec(std::move(*spec), registry, options);
+  auto engine = mcdt::Engine::from_spec(std::move(changed), registry, options);
   EXPECT_TRUE(engine.ok()) << engine.status().to_string();
   if (!engine) return trace;
   EXPECT_TRUE((*engine)->subscribe("mav1/tracker.track", [&](const mcdt::Packet& p) {

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Loading YAML: pipeline files (one robot's graph) and fleet files (several robots plus
-/// the world and the transport). See docs/yaml-format.md for the format.
+/// Configuration: YAML pipeline files (one robot's graph), fleet files (several robots
+/// plus the world and the transport) and overlays, read into a PipelineSpec and
+/// validated into the ValidatedPipeline that the engine runs. See docs/yaml-format.md.
 ///
 /// Everything is checked before anything runs: unknown keys (with did-you-mean), types
 /// and ranges of parameters against the plugins' descriptors, unknown plugins (listing
@@ -13,8 +14,9 @@
 ///   mcdt::PluginRegistry reg;
 ///   reg.load_default_paths();
 ///   mcdt::Diagnostics diags;
-///   auto spec = mcdt::load_config_file("pipelines/demo.yaml", reg, diags);
-///   if (!spec) { std::cerr << diags.str(); return 1; }
+///   auto pipeline = mcdt::load_config_file("pipelines/demo.yaml", reg, diags);
+///   if (!pipeline) { std::cerr << diags.str(); return 1; }
+///   std::cout << (*pipeline)->nodes.size() << " nodes\n";
 /// \endcode
 
 #include <string>
@@ -25,30 +27,6 @@
 #include "mcdt/status.hpp"
 
 namespace mcdt {
-
-/// Loads a pipeline or fleet file (told apart by its top-level `pipeline:` or `fleet:`
-/// key). `plugin_paths:` in the file are loaded into `registry` first. On failure the
-/// Status summarises and `diags` holds every error.
-Result<PipelineSpec> load_config_file(const std::string& path, PluginRegistry& registry,
-                                      Diagnostics& diags);
-
-/// Same, from YAML text; `name` stands for the file name in messages.
-Result<PipelineSpec> load_config_string(const std::string& yaml, const std::string& name,
-                                        PluginRegistry& registry, Diagnostics& diags);
-
-/// Applies an overlay file to a loaded spec: a small YAML that changes a few things of a
-/// pipeline or fleet without copying it (the paper's ablations are overlays):
-///
-///     overlay: no_spbc
-///     overrides:
-///       "*/bias.plugin": no_bias      # replace a node's type (its params reset to defaults)
-///       "mav1/rx.loss": 1.0           # set a parameter
-///
-/// Keys are "<node>.<param>" or "<node>.plugin"; the node may be qualified
-/// ("mav1/rx") and the robot part may be "*" (every robot that has that node). The spec
-/// is validated again afterwards. Errors name the overlay's file:line:col.
-Status apply_overlay_file(PipelineSpec& spec, const std::string& overlay_path, const PluginRegistry& registry,
-                          Diagnostics& diags);
 
 class ValidatedPipeline;
 
@@ -93,8 +71,28 @@ class ValidatedPipeline {
   bool declares_default_executor_ = false;
 };
 
-/// Checks a spec built in code (ports, types, cycles, parameters) and fills in default
-/// parameters; used by the loaders and by Engine::from_spec.
-Status validate_spec(PipelineSpec& spec, const PluginRegistry& registry, Diagnostics& diags);
+/// Reads and validates a pipeline or fleet file (told apart by its top-level `pipeline:`
+/// or `fleet:` key). `plugin_paths:` in the file are loaded into `registry` first. On
+/// failure the Status summarises and `diags` holds every error.
+Result<ValidatedPipeline> load_config_file(const std::string& path, PluginRegistry& registry, Diagnostics& diags);
+
+/// Same, from YAML text; `name` stands for the file name in messages.
+Result<ValidatedPipeline> load_config_string(const std::string& yaml, const std::string& name,
+                                             PluginRegistry& registry, Diagnostics& diags);
+
+/// Applies an overlay file to a loaded pipeline: a small YAML that changes a few things
+/// of a pipeline or fleet without copying it (the paper's ablations are overlays):
+///
+///     overlay: no_spbc
+///     overrides:
+///       "*/bias.plugin": no_bias      # replace a node's type (its params reset to defaults)
+///       "mav1/rx.loss": 1.0           # set a parameter
+///
+/// Keys are "<node>.<param>" or "<node>.plugin"; the node may be qualified
+/// ("mav1/rx") and the robot part may be "*" (every robot that has that node). The
+/// changed spec is validated again; on any error `pipeline` is left as it was. Errors
+/// name the overlay's file:line:col.
+Status apply_overlay_file(ValidatedPipeline& pipeline, const std::string& overlay_path,
+                          const PluginRegistry& registry, Diagnostics& diags);
 
 }  // namespace mcdt

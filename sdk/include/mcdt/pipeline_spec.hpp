@@ -1,10 +1,12 @@
 #pragma once
 /// \file
-/// PipelineSpec: a validated, flat graph ready to run. Produced by the YAML loader
-/// (config.hpp) from a pipeline file, or from a fleet file whose robots' pipelines are
-/// expanded with qualified names ("mav1/detector"). Apps may also build one in code.
+/// PipelineSpec: a flat graph, as read. Produced by the YAML reader (config.hpp) from a
+/// pipeline file, or from a fleet file whose robots' pipelines are expanded with
+/// qualified names ("mav1/detector"); apps may also build one in code. validate_pipeline()
+/// checks it and gives the ValidatedPipeline that the engine runs.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,6 +73,21 @@ struct InputBinding {
   SourceMark mark;
 };
 
+/// Where a parameter is written: errors about its name point at the key, errors about
+/// its value at the value.
+struct ParamMark {
+  SourceMark key;
+  SourceMark value;
+};
+
+/// Where the parts of a node are written, so that errors point at the exact place; empty
+/// for specs built in code (errors then point at the node, or name it only).
+struct NodeMarks {
+  SourceMark plugin;                        ///< the `plugin:` value
+  SourceMark executor;                      ///< the `executor:` value
+  std::map<std::string, ParamMark> params;  ///< parameter name -> its key and value
+};
+
 struct NodeSpec {
   std::string name;   ///< unique, qualified ("mav1/detector") in fleets
   std::string type;   ///< node type registered by a plugin ("sim_ssd")
@@ -84,7 +101,8 @@ struct NodeSpec {
   TimeNs tick_offset = 0;  ///< first tick time
   std::optional<ErrorPolicy> on_error;  ///< overrides the pipeline's policy
   std::vector<InputBinding> inputs;
-  SourceMark mark;
+  SourceMark mark;   ///< the node's map
+  NodeMarks marks;   ///< its parts
 };
 
 struct ExecutorSpec {

@@ -16,6 +16,77 @@ std::string SourceMark::str() const {
   return out;
 }
 
+Diagnostic Diagnostic::error(SourceMark mark) {
+  Diagnostic d;
+  d.mark = std::move(mark);
+  return d;
+}
+
+Diagnostic Diagnostic::warning(SourceMark mark) {
+  Diagnostic d = error(std::move(mark));
+  d.severity = Severity::kWarning;
+  return d;
+}
+
+Diagnostic& Diagnostic::for_node(std::string name, std::string type) {
+  node = std::move(name);
+  plugin = std::move(type);
+  return *this;
+}
+Diagnostic& Diagnostic::about(std::string what) {
+  subject = std::move(what);
+  return *this;
+}
+Diagnostic& Diagnostic::saying(std::string what_is_wrong) {
+  problem = std::move(what_is_wrong);
+  return *this;
+}
+Diagnostic& Diagnostic::expecting(std::string what) {
+  expected = std::move(what);
+  return *this;
+}
+Diagnostic& Diagnostic::but_got(std::string what) {
+  got = std::move(what);
+  return *this;
+}
+Diagnostic& Diagnostic::suggest(const std::string& word, const std::vector<std::string>& candidates) {
+  suggestion = did_you_mean(word, candidates);
+  return *this;
+}
+Diagnostic& Diagnostic::listing(std::string label, std::vector<std::string> names) {
+  known_label = std::move(label);
+  known = std::move(names);
+  return *this;
+}
+Diagnostic& Diagnostic::with_note(std::string sentence) {
+  note = std::move(sentence);
+  return *this;
+}
+Diagnostic& Diagnostic::with_fix(std::string how) {
+  fix = std::move(how);
+  return *this;
+}
+
+std::string Diagnostic::message() const {
+  std::string out = subject;
+  auto then = [&out](const char* separator, const std::string& part) {
+    if (!out.empty()) out += separator;
+    out += part;
+  };
+  if (!problem.empty()) then(": ", problem);
+  if (!expected.empty()) then(problem.empty() ? ": " : ", ", "expected " + expected);
+  if (!got.empty()) then(", ", "got " + got);
+  if (!suggestion.empty()) out += "; did you mean '" + suggestion + "'?";
+  // A sentence follows a question mark with a space, anything else with a full stop.
+  auto sentence = [&](const std::string& text) {
+    then(!out.empty() && out.back() == '?' ? " " : ". ", text);
+  };
+  if (!known_label.empty()) sentence(known_label + ": " + (known.empty() ? std::string("none") : join_list(known)));
+  if (!note.empty()) sentence(note);
+  if (!fix.empty()) then("; ", fix);
+  return out;
+}
+
 std::string Diagnostic::str() const {
   std::string out;
   const std::string where = mark.str();
@@ -28,23 +99,31 @@ std::string Diagnostic::str() const {
   } else if (!plugin.empty()) {
     out += "plugin '" + plugin + "': ";
   }
-  out += message;
+  out += message();
   return out;
 }
 
+void Diagnostics::add(Diagnostic d) { items_.push_back(std::move(d)); }
+
 void Diagnostics::error(SourceMark mark, std::string message, std::string node, std::string plugin) {
-  items_.push_back({Diagnostic::Severity::kError, std::move(mark), std::move(node), std::move(plugin),
-                    std::move(message)});
+  add(Diagnostic::error(std::move(mark)).for_node(std::move(node), std::move(plugin)).saying(std::move(message)));
 }
 
 void Diagnostics::warning(SourceMark mark, std::string message, std::string node, std::string plugin) {
-  items_.push_back({Diagnostic::Severity::kWarning, std::move(mark), std::move(node), std::move(plugin),
-                    std::move(message)});
+  add(Diagnostic::warning(std::move(mark)).for_node(std::move(node), std::move(plugin)).saying(std::move(message)));
 }
 
-bool Diagnostics::has_errors() const {
-  return std::any_of(items_.begin(), items_.end(),
-                     [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; });
+bool Diagnostics::has_errors() const { return error_count() > 0; }
+
+std::size_t Diagnostics::error_count() const {
+  return static_cast<std::size_t>(std::count_if(
+      items_.begin(), items_.end(), [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::kError; }));
+}
+
+std::string Diagnostics::first_error() const {
+  for (const auto& d : items_)
+    if (d.severity == Diagnostic::Severity::kError) return d.str();
+  return {};
 }
 
 void Diagnostics::append(const Diagnostics& other) {

@@ -157,10 +157,11 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
       return out;
     }
   }
+  PipelineSpec run_spec = std::move(*spec).release();  // validated again by from_spec
   if (!flight.record.empty() || !flight.replay.empty()) {
-    auto world = std::find_if(spec->nodes.begin(), spec->nodes.end(),
+    auto world = std::find_if(run_spec.nodes.begin(), run_spec.nodes.end(),
                               [&](const NodeSpec& n) { return n.name == eval.world_node; });
-    if (world == spec->nodes.end()) {
+    if (world == run_spec.nodes.end()) {
       out.status = NotFound(scenario.fleet + ": no node '" + eval.world_node + "' to record or replay the flight");
       return out;
     }
@@ -171,7 +172,7 @@ RunOutcome run_one(const EvaluationSpec& eval, const ScenarioSpec& scenario, con
   options.seed = seed;
   options.duration = from_seconds(eval.duration_s);
   options.mode = SchedulerMode::kDeterministic;
-  auto engine = Engine::from_spec(std::move(*spec), registry, options);
+  auto engine = Engine::from_spec(std::move(run_spec), registry, options);
   if (!engine) {
     out.status = engine.status();
     return out;

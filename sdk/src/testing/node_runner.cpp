@@ -41,8 +41,8 @@ Status NodeRunner::open(const std::map<std::string, ParamValue>& given, NodeCont
       continue;
     }
     auto checked = check_param(spec, it->second);
-    if (auto* msg = std::get_if<std::string>(&checked)) {
-      return InvalidArgument("NodeRunner::open: parameter '" + spec.name + "': " + *msg);
+    if (auto* e = std::get_if<ParamError>(&checked)) {
+      return InvalidArgument("NodeRunner::open: parameter '" + spec.name + "': " + e->str());
     }
     values[spec.name] = std::get<ParamValue>(checked);
   }

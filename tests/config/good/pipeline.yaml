@@ -22,6 +22,7 @@ nodes:
       weights: [0.5, 1, 2]
       enabled: false
       tags: [a, b]
+      ids: [3, 40]       # an integer list
     inputs:
       in: source.out
       bias: {from: source.out, policy: latest}
