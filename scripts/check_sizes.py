@@ -10,8 +10,9 @@ Functions are found by braces: with comments, strings and character literals bla
 a '{' at namespace or class scope whose preceding declaration ends in ')' (optionally
 followed by const, noexcept, override, a trailing return type or a constructor's
 initialiser list) opens a function body; lambdas and blocks inside a function count as
-part of it. `clang-tidy --checks=readability-function-size` measures the body alone and
-agrees within the signature's lines (see docs/architecture.md).
+part of it. Cross-checked with clang-tidy's readability-function-size (LineThreshold),
+which reports one line fewer for a one-line signature (it counts from the line after the
+signature's first): expand_robot 33 here vs 32, check_node_params 37 vs 36.
 
 Exit status 1 when a rule is broken; every offender is printed as path:line.
 """
@@ -72,7 +73,7 @@ def functions(path):
     """Yields (name line, first line, last line) of each outermost function body."""
     text = blank_comments_and_strings(path.read_text(encoding="utf-8", errors="replace"))
     # Preprocessor lines end no declaration.
-    text = re.sub(r"(?m)^\s*#.*$", lambda m: " " * len(m.group(0)), text)
+    text = re.sub(r"(?m)^[ \t]*#.*$", lambda m: " " * len(m.group(0)), text)
     stack = []  # for each open brace: True when it opens a function body
     decl_start = 0  # offset where the current declaration began
     line_of = lambda off: text.count("\n", 0, off) + 1

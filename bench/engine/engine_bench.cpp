@@ -59,7 +59,7 @@ class BenchSource : public Node {
   static NodeDescriptor describe() {
     return NodeDescriptor("bench_source", NodeKind::kSource, "Preallocated packets.")
         .output<Scalar>("out", "value")
-        .param({"limit", ParamType::kInt, std::int64_t{0}, 0.0, {}, {}, {}, "packets (0: no end)"});
+        .param(ParamSpec::Int("limit").def(0).at_least(0.0).doc("packets (0: no end)"));
   }
   Status open(const Params& p, const NodeContext&) override {
     limit_ = p.get_or<std::int64_t>("limit", 0);

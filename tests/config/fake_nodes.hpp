@@ -24,8 +24,8 @@ struct FakeSource : Nop {
   static NodeDescriptor describe() {
     return NodeDescriptor("fake_source", NodeKind::kSource, "Scalar source.")
         .output<Scalar>("out", "values")
-        .param({"rate", ParamType::kDouble, 10.0, 0.1, 1000.0, {}, {}, "rate (Hz)"})
-        .param({"count", ParamType::kInt, std::int64_t{0}, 0.0, {}, {}, {}, "values to emit"});
+        .param(ParamSpec::Double("rate").def(10.0).range(0.1, 1000.0).doc("rate (Hz)"))
+        .param(ParamSpec::Int("count").def(0).at_least(0.0).doc("values to emit"));
   }
 };
 
@@ -36,11 +36,11 @@ struct FakeGain : Nop {
         .input<Scalar>("in", "value")
         .optional_input<Scalar>("bias", "added")
         .output<Scalar>("out", "scaled")
-        .param({"gain", ParamType::kDouble, 1.0, -10.0, 10.0, {}, {}, "multiplier"})
-        .param({"mode", ParamType::kString, std::string("linear"), {}, {}, {"linear", "square"}, {}, "law"})
-        .param({"weights", ParamType::kDoubleList, std::vector<double>{1, 1, 1}, 0.0, {}, {}, 3, "weights"})
-        .param({"enabled", ParamType::kBool, true, {}, {}, {}, {}, "on/off"})
-        .param({"tags", ParamType::kStringList, std::vector<std::string>{}, {}, {}, {}, {}, "labels"})
+        .param(ParamSpec::Double("gain").def(1.0).range(-10.0, 10.0).doc("multiplier"))
+        .param(ParamSpec::String("mode").def("linear").one_of({"linear", "square"}).doc("law"))
+        .param(ParamSpec::DoubleList("weights").def({1, 1, 1}).at_least(0.0).length(3).doc("weights"))
+        .param(ParamSpec::Bool("enabled").def(true).doc("on/off"))
+        .param(ParamSpec::StringList("tags").def(std::vector<std::string>{}).doc("labels"))
         .param(ParamSpec::IntList("ids").def({1, 2}).range(0, 100).doc("class ids"));
   }
 };
@@ -51,7 +51,7 @@ struct FakeRequired : Nop {
     return NodeDescriptor("fake_required", NodeKind::kFilter, "Needs a threshold.")
         .input<Scalar>("in", "value")
         .output<Scalar>("out", "value")
-        .param({"threshold", ParamType::kDouble, std::nullopt, 0.0, 1.0, {}, {}, "score threshold"});
+        .param(ParamSpec::Double("threshold").range(0.0, 1.0).doc("score threshold"));
   }
 };
 
@@ -84,8 +84,8 @@ struct FakeCamera : Nop {
   static NodeDescriptor describe() {
     return NodeDescriptor("fake_camera", NodeKind::kSource, "Camera.")
         .output<Scalar>("frame", "frames")
-        .param({"fx", ParamType::kDouble, 1000.0, 1.0, 1e5, {}, {}, "focal length (px)"})
-        .param({"fy", ParamType::kDouble, 1000.0, 1.0, 1e5, {}, {}, "focal length (px)"});
+        .param(ParamSpec::Double("fx").def(1000.0).range(1.0, 1e5).doc("focal length (px)"))
+        .param(ParamSpec::Double("fy").def(1000.0).range(1.0, 1e5).doc("focal length (px)"));
   }
 };
 

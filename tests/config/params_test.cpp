@@ -18,7 +18,7 @@ std::string err(const ParamSpec& s, const ParamValue& v) {
 }
 
 TEST(CheckParam, DoubleRangeAndWidening) {
-  ParamSpec s{"score", ParamType::kDouble, 0.5, 0.0, 1.0, {}, {}, "threshold"};
+  const ParamSpec s = ParamSpec::Double("score").def(0.5).range(0.0, 1.0).doc("threshold");
   EXPECT_EQ(err(s, 3.0), "expected a number in [0, 1], got 3");
   EXPECT_EQ(err(s, std::int64_t{3}), "expected a number in [0, 1], got 3");
   auto ok = mcdt::check_param(s, std::int64_t{1});
@@ -31,20 +31,20 @@ TEST(CheckParam, DoubleRangeAndWidening) {
 }
 
 TEST(CheckParam, IntBoolStringLists) {
-  ParamSpec i{"n", ParamType::kInt, std::int64_t{1}, 1.0, {}, {}, {}, ""};
+  const ParamSpec i = ParamSpec::Int("n").def(1).at_least(1.0);
   EXPECT_EQ(err(i, std::int64_t{0}), "expected an integer >= 1, got 0");
   EXPECT_EQ(err(i, 2.5), "expected an integer >= 1, got a number 2.5");
   EXPECT_EQ(err(i, 4.0), "<ok>");
   EXPECT_EQ(std::get<std::int64_t>(std::get<ParamValue>(mcdt::check_param(i, 4.0))), 4);
-  ParamSpec b{"b", ParamType::kBool, false, {}, {}, {}, {}, ""};
+  const ParamSpec b = ParamSpec::Bool("b").def(false);
   EXPECT_EQ(err(b, std::int64_t{1}), "expected a boolean (true or false), got an integer 1");
-  ParamSpec c{"m", ParamType::kString, std::string("a"), {}, {}, {"a", "b"}, {}, ""};
+  const ParamSpec c = ParamSpec::String("m").def("a").one_of({"a", "b"});
   EXPECT_EQ(err(c, std::string("z")), "expected one of \"a\", \"b\", got \"z\"");
-  ParamSpec l{"w", ParamType::kDoubleList, std::nullopt, 0.0, 1.0, {}, 2, ""};
+  const ParamSpec l = ParamSpec::DoubleList("w").range(0.0, 1.0).length(2);
   EXPECT_EQ(err(l, std::vector<double>{0.5}), "expected a list of numbers of length 2 in [0, 1], got a list of length 1");
   EXPECT_EQ(err(l, std::vector<double>{0.5, 2}), "expected a list of numbers of length 2 in [0, 1], got 2 at index 1");
   EXPECT_EQ(err(l, std::vector<double>{0.5, 1}), "<ok>");
-  ParamSpec sl{"t", ParamType::kStringList, std::nullopt, {}, {}, {}, {}, ""};
+  const ParamSpec sl = ParamSpec::StringList("t");
   EXPECT_EQ(err(sl, std::vector<std::string>{"x"}), "<ok>");
   EXPECT_EQ(err(sl, std::vector<double>{}), "<ok>");  // an empty list fits any list type
 }

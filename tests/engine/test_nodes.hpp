@@ -61,7 +61,7 @@ class Counter : public Node {
   static NodeDescriptor describe() {
     return NodeDescriptor("counter", NodeKind::kSource, "Emits 0, 1, 2, ... on its clock.")
         .output<Scalar>("out", "the tick index")
-        .param({"limit", ParamType::kInt, std::int64_t{0}, 0.0, {}, {}, {}, "packets to emit (0: no end)"});
+        .param(ParamSpec::Int("limit").def(0).at_least(0.0).doc("packets to emit (0: no end)"));
   }
   Status open(const Params& p, const NodeContext&) override {
     limit_ = p.get_or<std::int64_t>("limit", 0);
@@ -100,9 +100,9 @@ class Gain : public Node {
         .input<Scalar>("in", "value")
         .optional_input<Scalar>("aux", "added when present")
         .output<Scalar>("out", "scaled value")
-        .param({"gain", ParamType::kDouble, 1.0, -1e9, 1e9, {}, {}, "multiplier"})
-        .param({"jitter", ParamType::kBool, false, {}, {}, {}, {}, "add an rng draw (draw >> 11)"})
-        .param({"service_ms", ParamType::kDouble, 0.0, 0.0, 1e6, {}, {}, "set_service_time per run"});
+        .param(ParamSpec::Double("gain").def(1.0).range(-1e9, 1e9).doc("multiplier"))
+        .param(ParamSpec::Bool("jitter").def(false).doc("add an rng draw (draw >> 11)"))
+        .param(ParamSpec::Double("service_ms").def(0.0).range(0.0, 1e6).doc("set_service_time per run"));
   }
   Status open(const Params& p, const NodeContext&) override {
     gain_ = p.get_or<double>("gain", 1.0);
@@ -191,9 +191,9 @@ class Failer : public Node {
     return NodeDescriptor("failer", NodeKind::kFilter, "Fails on the Nth packet.")
         .input<Scalar>("in", "value")
         .output<Scalar>("out", "value")
-        .param({"fail_at", ParamType::kInt, std::int64_t{3}, 1.0, {}, {}, {}, "packet that fails"})
-        .param({"throw", ParamType::kBool, false, {}, {}, {}, {}, "throw instead of returning"})
-        .param({"every", ParamType::kBool, false, {}, {}, {}, {}, "fail on every packet from fail_at on"});
+        .param(ParamSpec::Int("fail_at").def(3).at_least(1.0).doc("packet that fails"))
+        .param(ParamSpec::Bool("throw").def(false).doc("throw instead of returning"))
+        .param(ParamSpec::Bool("every").def(false).doc("fail on every packet from fail_at on"));
   }
   Status open(const Params& p, const NodeContext&) override {
     fail_at_ = p.get_or<std::int64_t>("fail_at", 3);
@@ -239,7 +239,7 @@ class Delayer : public Node {
     return NodeDescriptor("delayer", NodeKind::kTransport, "Delays packets.")
         .input<Scalar>("in", "value")
         .output<Scalar>("out", "value, later")
-        .param({"delay_ms", ParamType::kDouble, 50.0, 0.0, 1e6, {}, {}, "latency (ms)"});
+        .param(ParamSpec::Double("delay_ms").def(50.0).range(0.0, 1e6).doc("latency (ms)"));
   }
   Status open(const Params& p, const NodeContext&) override {
     delay_ = from_millis(p.get_or<double>("delay_ms", 50.0));

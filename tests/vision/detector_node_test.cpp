@@ -17,7 +17,7 @@ class BrightBlobDetector : public Detector {
   static constexpr const char* kTypeName = "bright_blob";
   static constexpr const char* kDoc = "test detector";
   static std::vector<ParamSpec> params() {
-    return {ParamSpec{"input_size", ParamType::kInt, std::int64_t{100}, 1.0, 1e4, {}, {}, "input side, px"}};
+    return {ParamSpec::Int("input_size").def(100).range(1.0, 1e4).doc("input side, px")};
   }
   Status open(const Params& p, const NodeContext&) override {
     size_ = int(p.get<std::int64_t>("input_size"));

@@ -17,7 +17,7 @@ namespace mcdt::nodes {
 namespace {
 
 ParamSpec list3(std::string name, std::vector<double> def, double lo, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), lo, 1e6, {}, 3, std::move(doc)};
+  return ParamSpec::DoubleList(std::move(name)).def(std::move(def)).range(lo, 1e6).length(3).doc(std::move(doc));
 }
 Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
@@ -36,21 +36,22 @@ NodeDescriptor SpbcNode::describe() {
                              "a track built WITHOUT this robot's measurements (latest), e.g. a tracker fed by "
                              "the others' measurements only: an independent residual")
       .output<BiasEstimate>("bias", "position offset o and covariance; corrected = reported - o")
-      .param(param_double("decay_time_s", 30.0, 0.1, 1e9, "the offset decays to 10 % in this time without updates, s"))
+      .param(ParamSpec::Double("decay_time_s").def(30.0).range(0.1, 1e9)
+          .doc("the offset decays to 10 % in this time without updates, s"))
       .param(list3("process_noise", {0.02, 0.02, 0.02}, 0.0, "offset variance added per second (x, y, z), m^2/s"))
       .param(list3("initial_variance", {1.0, 1.0, 3.0}, 1e-9, "initial offset variances (x, y, z), m^2"))
-      .param(param_double("gate_probability", 0.99, 0.5, 0.999999,
-                 "chi-square(3) gate on the offset innovation; outside it the measurement is not used"))
-      .param(ParamSpec{"residual", ParamType::kString, std::string("auto"), {}, {},
-                       {"auto", "reference", "track"}, {},
-                       "what the own measurement is compared with: auto (reference from its first packet on, "
-                       "track until then), reference only, or track only"})
-      .param(ParamSpec{"measurements_corrected", ParamType::kBool, true, {}, {}, {}, {},
-                       "box_to_world already removed this node's last published offset (its bias input is wired)"})
-      .param(ParamSpec{"update_space", ParamType::kString, std::string("world"), {}, {}, {"world", "image"}, {},
-                       "observe the offset as z - p in world (the reference's) or as the own box against the box "
-                       "p predicts (image; needs box_to_world's attach_box)"})
-      .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the model predicting the track to z's time, s"))
+      .param(ParamSpec::Double("gate_probability").def(0.99).range(0.5, 0.999999)
+          .doc("chi-square(3) gate on the offset innovation; outside it the measurement is not used"))
+      .param(ParamSpec::String("residual").def("auto").one_of({"auto", "reference", "track"})
+          .doc("what the own measurement is compared with: auto (reference from its first packet on, "
+               "track until then), reference only, or track only"))
+      .param(ParamSpec::Bool("measurements_corrected").def(true)
+          .doc("box_to_world already removed this node's last published offset (its bias input is wired)"))
+      .param(ParamSpec::String("update_space").def("world").one_of({"world", "image"})
+          .doc("observe the offset as z - p in world (the reference's) or as the own box against the box "
+               "p predicts (image; needs box_to_world's attach_box)"))
+      .param(ParamSpec::Double("velocity_decay_time_s").def(3.0).range(0.01, 1e9)
+          .doc("T_v of the model predicting the track to z's time, s"))
       .param(list3("velocity_noise", {0.5, 0.5, 0.1}, 0.0, "velocity noise of that model, m^2/s^3"));
 }
 

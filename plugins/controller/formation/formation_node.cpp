@@ -22,16 +22,20 @@ NodeDescriptor FormationNode::describe() {
       .input<PoseWithCovariance>("pose", "own self-pose")
       .optional_input<PoseWithCovariance>("teammates", "other robots' self-poses, by stamp.robot_id")
       .output<ControlCommand>("command", "world velocity and yaw rate, stamped with this robot's id")
-      .param(param_double("distance", 8.0, 0.5, 500.0, "horizontal distance to keep to the person (D_per), m"))
-      .param(param_double("altitude", 8.0, 0.5, 500.0, "altitude to keep (H_mav), m"))
-      .param(param_double("gain", 0.5, 0.0, 10.0, "proportional gain position error -> velocity, 1/s"))
-      .param(param_double("max_speed", 2.0, 0.0, 30.0, "velocity command limit, m/s"))
-      .param(param_double("yaw_gain", 1.5, 0.0, 20.0, "yaw error -> yaw rate, 1/s"))
-      .param(param_double("max_yaw_rate", 1.0, 0.0, 10.0, "yaw-rate limit, rad/s"))
-      .param(param_double("max_follow_std", 2.0, 0.0, 1e3, "follow only while the horizontal position stddev is below, m"))
-      .param(param_double("avoid_radius", 4.0, 0.0, 100.0, "teammates closer than this repel, m"))
-      .param(param_double("avoid_gain", 1.0, 0.0, 100.0, "repulsion per metre of intrusion, m/s per m"))
-      .param(param_double("avoid_max", 1.5, 0.0, 30.0, "repulsion limit, m/s"));
+      .param(ParamSpec::Double("distance").def(8.0).range(0.5, 500.0)
+          .doc("horizontal distance to keep to the person (D_per), m"))
+      .param(ParamSpec::Double("altitude").def(8.0).range(0.5, 500.0).doc("altitude to keep (H_mav), m"))
+      .param(ParamSpec::Double("gain").def(0.5).range(0.0, 10.0)
+          .doc("proportional gain position error -> velocity, 1/s"))
+      .param(ParamSpec::Double("max_speed").def(2.0).range(0.0, 30.0).doc("velocity command limit, m/s"))
+      .param(ParamSpec::Double("yaw_gain").def(1.5).range(0.0, 20.0).doc("yaw error -> yaw rate, 1/s"))
+      .param(ParamSpec::Double("max_yaw_rate").def(1.0).range(0.0, 10.0).doc("yaw-rate limit, rad/s"))
+      .param(ParamSpec::Double("max_follow_std").def(2.0).range(0.0, 1e3)
+          .doc("follow only while the horizontal position stddev is below, m"))
+      .param(ParamSpec::Double("avoid_radius").def(4.0).range(0.0, 100.0).doc("teammates closer than this repel, m"))
+      .param(ParamSpec::Double("avoid_gain").def(1.0).range(0.0, 100.0)
+          .doc("repulsion per metre of intrusion, m/s per m"))
+      .param(ParamSpec::Double("avoid_max").def(1.5).range(0.0, 30.0).doc("repulsion limit, m/s"));
 }
 
 Status FormationNode::open(const Params& p, const NodeContext& context) {

@@ -8,10 +8,10 @@ NodeDescriptor CounterSource::describe() {
   return NodeDescriptor("counter_source", NodeKind::kSource,
                         "Emits an arithmetic sequence on every clock tick (set tick_hz on the node).")
       .output<Scalar>("out", "the next value of the sequence")
-      .param({"start", ParamType::kDouble, 0.0, -1e12, 1e12, {}, {}, "first value"})
-      .param({"step", ParamType::kDouble, 1.0, -1e12, 1e12, {}, {}, "increment per tick"})
-      .param({"count", ParamType::kInt, std::int64_t{0}, 0.0, 1e12, {}, {},
-              "number of values before end of stream (0: unbounded)"});
+      .param(ParamSpec::Double("start").def(0.0).range(-1e12, 1e12).doc("first value"))
+      .param(ParamSpec::Double("step").def(1.0).range(-1e12, 1e12).doc("increment per tick"))
+      .param(ParamSpec::Int("count").def(0).range(0.0, 1e12)
+          .doc("number of values before end of stream (0: unbounded)"));
 }
 
 Status CounterSource::open(const Params& params, const NodeContext&) {

@@ -10,8 +10,8 @@ NodeDescriptor Gain::describe() {
   return NodeDescriptor("gain", NodeKind::kFilter, "Scales a scalar: out = gain * in + offset.")
       .input<Scalar>("in", "value to scale")
       .output<Scalar>("out", "scaled value, same stamp as the input")
-      .param({"gain", ParamType::kDouble, 1.0, -1e9, 1e9, {}, {}, "multiplier (unitless)"})
-      .param({"offset", ParamType::kDouble, 0.0, -1e12, 1e12, {}, {}, "added after scaling"});
+      .param(ParamSpec::Double("gain").def(1.0).range(-1e9, 1e9).doc("multiplier (unitless)"))
+      .param(ParamSpec::Double("offset").def(0.0).range(-1e12, 1e12).doc("added after scaling"));
 }
 
 Status Gain::open(const Params& params, const NodeContext&) {

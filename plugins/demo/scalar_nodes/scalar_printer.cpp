@@ -8,7 +8,7 @@ NodeDescriptor ScalarPrinter::describe() {
   return NodeDescriptor("scalar_printer", NodeKind::kSink,
                         "Prints each value with its capture time; prints count and sum at close.")
       .input<Scalar>("in", "values to print")
-      .param({"quiet", ParamType::kBool, false, {}, {}, {}, {}, "only print the final count and sum"});
+      .param(ParamSpec::Bool("quiet").def(false).doc("only print the final count and sum"));
 }
 
 Status ScalarPrinter::open(const Params& params, const NodeContext& context) {

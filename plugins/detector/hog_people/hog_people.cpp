@@ -9,26 +9,26 @@ namespace mcdt::vision {
 
 std::vector<ParamSpec> HogPeople::params() {
   return {
-      ParamSpec{"input_height", ParamType::kInt, std::int64_t{256}, 128.0, 4096.0, {}, {},
-                "ROI height after resizing, px (a person needs >= ~96 px of it; the window is 128 px)"},
-      ParamSpec{"max_input_width", ParamType::kInt, std::int64_t{2048}, 64.0, 16384.0, {}, {},
-                "cap on the resized ROI's width, px (very wide ROIs are shrunk further)"},
-      ParamSpec{"border", ParamType::kDouble, 0.125, 0.0, 1.0, {}, {},
-                "replicated border added on every side, fraction of input_height (16/128: the window margin)"},
-      ParamSpec{"hit_threshold", ParamType::kDouble, 0.0, -10.0, 10.0, {}, {},
-                "SVM margin a window needs (cv::HOGDescriptor::detectMultiScale hitThreshold)"},
-      ParamSpec{"score_threshold", ParamType::kDouble, 0.0, -10.0, 100.0, {}, {},
-                "drop grouped boxes whose SVM weight is below this"},
-      ParamSpec{"win_stride", ParamType::kInt, std::int64_t{8}, 4.0, 64.0, {}, {},
-                "window stride, px in the input (multiple of the 8 px cell is best)"},
-      ParamSpec{"scale", ParamType::kDouble, 1.05, 1.01, 2.0, {}, {}, "pyramid scale step"},
-      ParamSpec{"group_threshold", ParamType::kInt, std::int64_t{2}, 0.0, 100.0, {}, {},
-                "detectMultiScale finalThreshold: overlapping windows needed to keep a box"},
-      ParamSpec{"tighten", ParamType::kBool, true, {}, {}, {}, {},
-                "shrink the 64x128 window to the person (1/8 off top and bottom, 1/4 off the sides) so "
-                "the box edges are head and feet"},
-      ParamSpec{"class_id", ParamType::kInt, std::int64_t{15}, 0.0, 1e6, {}, {},
-                "class id written on the boxes (15: VOC person, as the SSD detectors)"},
+      ParamSpec::Int("input_height").def(256).range(128.0, 4096.0)
+          .doc("ROI height after resizing, px (a person needs >= ~96 px of it; the window is 128 px)"),
+      ParamSpec::Int("max_input_width").def(2048).range(64.0, 16384.0)
+          .doc("cap on the resized ROI's width, px (very wide ROIs are shrunk further)"),
+      ParamSpec::Double("border").def(0.125).range(0.0, 1.0)
+          .doc("replicated border added on every side, fraction of input_height (16/128: the window margin)"),
+      ParamSpec::Double("hit_threshold").def(0.0).range(-10.0, 10.0)
+          .doc("SVM margin a window needs (cv::HOGDescriptor::detectMultiScale hitThreshold)"),
+      ParamSpec::Double("score_threshold").def(0.0).range(-10.0, 100.0)
+          .doc("drop grouped boxes whose SVM weight is below this"),
+      ParamSpec::Int("win_stride").def(8).range(4.0, 64.0)
+          .doc("window stride, px in the input (multiple of the 8 px cell is best)"),
+      ParamSpec::Double("scale").def(1.05).range(1.01, 2.0).doc("pyramid scale step"),
+      ParamSpec::Int("group_threshold").def(2).range(0.0, 100.0)
+          .doc("detectMultiScale finalThreshold: overlapping windows needed to keep a box"),
+      ParamSpec::Bool("tighten").def(true)
+          .doc("shrink the 64x128 window to the person (1/8 off top and bottom, 1/4 off the sides) so "
+               "the box edges are head and feet"),
+      ParamSpec::Int("class_id").def(15).range(0.0, 1e6)
+          .doc("class id written on the boxes (15: VOC person, as the SSD detectors)"),
   };
 }
 

@@ -34,32 +34,31 @@ Status check_file(const std::string& path, const char* param) {
 
 std::vector<ParamSpec> OpenCvDnn::params() {
   return {
-      ParamSpec{"model", ParamType::kString, std::nullopt, {}, {}, {}, {},
-                "model weights (required): .caffemodel, .onnx, or any file cv::dnn::readNet reads"},
-      param_string("config", "", {}, "network description: Caffe .prototxt (empty for ONNX)"),
-      param_string("decoder", "auto", {"auto", "ssd", "yolov5", "yolov8"},
-          "output layout: ssd [1,1,N,7], yolov5 [1,N,5+C], yolov8 [1,4+C,N]; auto picks by shape"),
-      ParamSpec{"input_width", ParamType::kInt, std::int64_t{300}, 16.0, 4096.0, {}, {}, "network input width, px"},
-      ParamSpec{"input_height", ParamType::kInt, std::int64_t{300}, 16.0, 4096.0, {}, {}, "network input height, px"},
-      param_string("fit", "stretch", {"stretch", "letterbox"},
-          "ROI -> input: stretch (SSD, as trained) or letterbox (YOLO, aspect kept, padded with 114)"),
-      ParamSpec{"mean", ParamType::kDoubleList, std::vector<double>{104.0, 117.0, 123.0}, -1e4, 1e4, {}, 3u,
-                "per-channel mean subtracted, in the blob's channel order (paper SSD: 104, 117, 123 BGR)"},
-      ParamSpec{"scale", ParamType::kDouble, 1.0, 1e-9, 1e4, {}, {},
-                "multiplier after mean subtraction (YOLO: 1/255 = 0.00392157)"},
-      ParamSpec{"swap_rb", ParamType::kBool, false, {}, {}, {}, {}, "feed RGB instead of BGR (most ONNX/YOLO models)"},
-      ParamSpec{"person_class_ids", ParamType::kDoubleList, std::vector<double>{15.0}, -1.0, 1e6, {}, {},
-                "classes kept (VOC SSD person: 15, COCO YOLO person: 0); empty list: all classes"},
-      ParamSpec{"score_threshold", ParamType::kDouble, 0.3, 0.0, 1.0, {}, {}, "minimum confidence (paper: 0.3)"},
-      ParamSpec{"nms_iou", ParamType::kDouble, 0.45, 0.0, 1.0, {}, {},
-                "IoU above which a lower-scoring box of the same class is suppressed (1: no NMS)"},
-      ParamSpec{"yolo_normalized", ParamType::kBool, false, {}, {}, {}, {},
-                "YOLO boxes are in [0, 1] rather than input pixels"},
-      ParamSpec{"output_class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
-                "write this class id on every box (-1: keep the model's)"},
-      param_string("backend", "default", {"default", "opencv", "cuda"},
-          "cv::dnn backend; cuda falls back to opencv (with a warning) where OpenCV has no CUDA"),
-      param_string("target", "cpu", {"cpu", "cuda", "cuda_fp16", "opencl"}, "cv::dnn target"),
+      ParamSpec::String("model")
+          .doc("model weights (required): .caffemodel, .onnx, or any file cv::dnn::readNet reads"),
+      ParamSpec::String("config").def("").doc("network description: Caffe .prototxt (empty for ONNX)"),
+      ParamSpec::String("decoder").def("auto").one_of({"auto", "ssd", "yolov5", "yolov8"})
+          .doc("output layout: ssd [1,1,N,7], yolov5 [1,N,5+C], yolov8 [1,4+C,N]; auto picks by shape"),
+      ParamSpec::Int("input_width").def(300).range(16.0, 4096.0).doc("network input width, px"),
+      ParamSpec::Int("input_height").def(300).range(16.0, 4096.0).doc("network input height, px"),
+      ParamSpec::String("fit").def("stretch").one_of({"stretch", "letterbox"})
+          .doc("ROI -> input: stretch (SSD, as trained) or letterbox (YOLO, aspect kept, padded with 114)"),
+      ParamSpec::DoubleList("mean").def({104.0, 117.0, 123.0}).range(-1e4, 1e4).length(3)
+          .doc("per-channel mean subtracted, in the blob's channel order (paper SSD: 104, 117, 123 BGR)"),
+      ParamSpec::Double("scale").def(1.0).range(1e-9, 1e4)
+          .doc("multiplier after mean subtraction (YOLO: 1/255 = 0.00392157)"),
+      ParamSpec::Bool("swap_rb").def(false).doc("feed RGB instead of BGR (most ONNX/YOLO models)"),
+      ParamSpec::IntList("person_class_ids").def({15}).range(-1, 1e6)
+          .doc("classes kept (VOC SSD person: 15, COCO YOLO person: 0); empty list: all classes"),
+      ParamSpec::Double("score_threshold").def(0.3).range(0.0, 1.0).doc("minimum confidence (paper: 0.3)"),
+      ParamSpec::Double("nms_iou").def(0.45).range(0.0, 1.0)
+          .doc("IoU above which a lower-scoring box of the same class is suppressed (1: no NMS)"),
+      ParamSpec::Bool("yolo_normalized").def(false).doc("YOLO boxes are in [0, 1] rather than input pixels"),
+      ParamSpec::Int("output_class_id").def(-1).range(-1.0, 1e6)
+          .doc("write this class id on every box (-1: keep the model's)"),
+      ParamSpec::String("backend").def("default").one_of({"default", "opencv", "cuda"})
+          .doc("cv::dnn backend; cuda falls back to opencv (with a warning) where OpenCV has no CUDA"),
+      ParamSpec::String("target").def("cpu").one_of({"cpu", "cuda", "cuda_fp16", "opencl"}).doc("cv::dnn target"),
   };
 }
 
@@ -117,7 +116,7 @@ Status OpenCvDnn::open(const Params& p, const NodeContext& ctx) {
   decode_.score_threshold = float(p.get<double>("score_threshold"));
   decode_.yolo_normalized = p.get<bool>("yolo_normalized");
   decode_.class_ids.clear();
-  for (double c : p.get<std::vector<double>>("person_class_ids")) decode_.class_ids.push_back(int(std::lround(c)));
+  for (std::int64_t c : p.get<std::vector<std::int64_t>>("person_class_ids")) decode_.class_ids.push_back(int(c));
   nms_iou_ = p.get<double>("nms_iou");
   output_class_id_ = int(p.get<std::int64_t>("output_class_id"));
   auto dec = parse_decoder(p.get<std::string>("decoder"));

@@ -17,17 +17,22 @@ NodeDescriptor SimSsdNode::describe() {
       .input<SimulatedView>("view", "what the camera sees (true person box)")
       .optional_input<RegionOfInterest>("roi", "where to look; the whole image when absent")
       .output<Detections>("detections", "boxes in full-image pixels, with the ROI used")
-      .param(param_double("rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance / ROI height^2 (paper Table I)"))
-      .param(param_double("rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance / ROI height^2"))
-      .param(param_double("rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance / ROI width^2"))
-      .param(param_double("rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance / ROI width^2"))
-      .param(param_double("zero_chance_below", 0.10, 0.0, 1.0, "relative height with no detection (paper: 10 %)"))
-      .param(param_double("full_chance_above", 0.30, 0.0, 1.0, "relative height from which the chance is maximal (paper: 30 %)"))
-      .param(param_double("max_detection_chance", 0.95, 0.0, 1.0,
-                    "chance above full_chance_above (assumption: the paper gives no figure)"))
-      .param(param_double("min_visible_fraction", 0.3, 0.0, 1.0,
-                    "a person cut by the ROI to less than this fraction of its height is not detected"))
-      .param(param_double("false_positive_rate", 0.02, 0.0, 10.0, "mean false boxes per frame (assumption)"));
+      .param(ParamSpec::Double("rel_var_top").def(0.0014).range(0.0, 1.0)
+          .doc("top-edge variance / ROI height^2 (paper Table I)"))
+      .param(ParamSpec::Double("rel_var_bottom").def(0.0045).range(0.0, 1.0)
+          .doc("bottom-edge variance / ROI height^2"))
+      .param(ParamSpec::Double("rel_var_left").def(0.0039).range(0.0, 1.0).doc("left-edge variance / ROI width^2"))
+      .param(ParamSpec::Double("rel_var_right").def(0.0035).range(0.0, 1.0).doc("right-edge variance / ROI width^2"))
+      .param(ParamSpec::Double("zero_chance_below").def(0.10).range(0.0, 1.0)
+          .doc("relative height with no detection (paper: 10 %)"))
+      .param(ParamSpec::Double("full_chance_above").def(0.30).range(0.0, 1.0)
+          .doc("relative height from which the chance is maximal (paper: 30 %)"))
+      .param(ParamSpec::Double("max_detection_chance").def(0.95).range(0.0, 1.0)
+          .doc("chance above full_chance_above (assumption: the paper gives no figure)"))
+      .param(ParamSpec::Double("min_visible_fraction").def(0.3).range(0.0, 1.0)
+          .doc("a person cut by the ROI to less than this fraction of its height is not detected"))
+      .param(ParamSpec::Double("false_positive_rate").def(0.02).range(0.0, 10.0)
+          .doc("mean false boxes per frame (assumption)"));
 }
 
 Status SimSsdNode::open(const Params& p, const NodeContext&) {

@@ -24,32 +24,39 @@ NodeDescriptor BoxToWorldNode::describe() {
       .optional_input<BiasEstimate>(
           "bias", "self-position offset to remove before projecting (latest; feedback edge from spbc)")
       .output<WorldMeasurements>("measurements", "one world measurement per accepted box, stamp of the detections")
-      .param(param_double("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean mu_H, m"))
-      .param(param_double("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev sigma_H, m"))
-      .param(param_double("edge_rel_var_top", 0.0014, 0.0, 1.0, "top-edge variance relative to the ROI height^2 (paper Table I)"))
-      .param(param_double("edge_rel_var_bottom", 0.0045, 0.0, 1.0, "bottom-edge variance relative to the ROI height^2"))
-      .param(param_double("edge_rel_var_left", 0.0039, 0.0, 1.0, "left-edge variance relative to the ROI width^2"))
-      .param(param_double("edge_rel_var_right", 0.0035, 0.0, 1.0, "right-edge variance relative to the ROI width^2"))
-      .param(param_double("edge_box_rel_var_top", 0.0, 0.0, 1.0,
-                          "top-edge variance relative to the BOX height^2, added (person-relative detectors)"))
-      .param(param_double("edge_box_rel_var_bottom", 0.0, 0.0, 1.0, "bottom-edge variance relative to the box height^2, added"))
-      .param(param_double("edge_box_rel_var_left", 0.0, 0.0, 1.0, "left-edge variance relative to the box width^2, added"))
-      .param(param_double("edge_box_rel_var_right", 0.0, 0.0, 1.0, "right-edge variance relative to the box width^2, added"))
-      .param(param_double("truncation_tolerance_px", 1.0, 0.0, 100.0,
-                 "an edge this close to the ROI border is truncated: variance (ROI side)^2/4, px"))
-      .param(ParamSpec{"propagation", ParamType::kString, std::string("unscented"), {}, {},
-                       {"unscented", "first_order"}, {}, "covariance propagation through the solve"})
-      .param(ParamSpec{"mean", ParamType::kString, std::string("propagated"), {}, {},
-                       {"propagated", "point", "debiased"}, {},
-                       "reported z: propagated (E[P]), point (solve at nominal inputs) or debiased"})
-      .param(param_double("min_score", 0.0, 0.0, 1.0, "boxes with a lower detector score are skipped"))
-      .param(ParamSpec{"class_id", ParamType::kInt, std::int64_t{-1}, -1.0, 1e6, {}, {},
-                       "only boxes of this class id are used (-1: any)"})
-      .param(param_double("max_pose_gap_ms", 100.0, 0.0, 1e6,
-                 "a frame is projected only with a pose within this time of its capture time, ms"))
-      .param(param_bool("attach_box", true,
-                        "send each measurement's box, camera and pose along, for trackers and spbc that update "
-                        "in image space (update_space: image); false sends z and Q only"));
+      .param(ParamSpec::Double("person_height_mean").def(1.69).range(0.3, 3.0).doc("person height prior mean mu_H, m"))
+      .param(ParamSpec::Double("person_height_stddev").def(0.10).range(0.0, 1.0)
+          .doc("person height prior stddev sigma_H, m"))
+      .param(ParamSpec::Double("edge_rel_var_top").def(0.0014).range(0.0, 1.0)
+          .doc("top-edge variance relative to the ROI height^2 (paper Table I)"))
+      .param(ParamSpec::Double("edge_rel_var_bottom").def(0.0045).range(0.0, 1.0)
+          .doc("bottom-edge variance relative to the ROI height^2"))
+      .param(ParamSpec::Double("edge_rel_var_left").def(0.0039).range(0.0, 1.0)
+          .doc("left-edge variance relative to the ROI width^2"))
+      .param(ParamSpec::Double("edge_rel_var_right").def(0.0035).range(0.0, 1.0)
+          .doc("right-edge variance relative to the ROI width^2"))
+      .param(ParamSpec::Double("edge_box_rel_var_top").def(0.0).range(0.0, 1.0)
+          .doc("top-edge variance relative to the BOX height^2, added (person-relative detectors)"))
+      .param(ParamSpec::Double("edge_box_rel_var_bottom").def(0.0).range(0.0, 1.0)
+          .doc("bottom-edge variance relative to the box height^2, added"))
+      .param(ParamSpec::Double("edge_box_rel_var_left").def(0.0).range(0.0, 1.0)
+          .doc("left-edge variance relative to the box width^2, added"))
+      .param(ParamSpec::Double("edge_box_rel_var_right").def(0.0).range(0.0, 1.0)
+          .doc("right-edge variance relative to the box width^2, added"))
+      .param(ParamSpec::Double("truncation_tolerance_px").def(1.0).range(0.0, 100.0)
+          .doc("an edge this close to the ROI border is truncated: variance (ROI side)^2/4, px"))
+      .param(ParamSpec::String("propagation").def("unscented").one_of({"unscented", "first_order"})
+          .doc("covariance propagation through the solve"))
+      .param(ParamSpec::String("mean").def("propagated").one_of({"propagated", "point", "debiased"})
+          .doc("reported z: propagated (E[P]), point (solve at nominal inputs) or debiased"))
+      .param(ParamSpec::Double("min_score").def(0.0).range(0.0, 1.0)
+          .doc("boxes with a lower detector score are skipped"))
+      .param(ParamSpec::Int("class_id").def(-1).range(-1.0, 1e6).doc("only boxes of this class id are used (-1: any)"))
+      .param(ParamSpec::Double("max_pose_gap_ms").def(100.0).range(0.0, 1e6)
+          .doc("a frame is projected only with a pose within this time of its capture time, ms"))
+      .param(ParamSpec::Bool("attach_box").def(true)
+          .doc("send each measurement's box, camera and pose along, for trackers and spbc that update "
+               "in image space (update_space: image); false sends z and Q only"));
 }
 
 Status BoxToWorldNode::open(const Params& p, const NodeContext& context) {

@@ -16,7 +16,7 @@ namespace mcdt::nodes {
 namespace {
 
 ParamSpec list3(std::string name, std::vector<double> def, std::string doc) {
-  return ParamSpec{std::move(name), ParamType::kDoubleList, std::move(def), 0.0, 1e6, {}, 3, std::move(doc)};
+  return ParamSpec::DoubleList(std::move(name)).def(std::move(def)).range(0.0, 1e6).length(3).doc(std::move(doc));
 }
 
 }  // namespace
@@ -30,19 +30,22 @@ NodeDescriptor ActiveRoiNode::describe() {
       .input<CameraInfo>("camera", "intrinsics, mount and image size (latest)")
       .optional_input<BiasEstimate>("bias", "self-position offset; the pose used is position - offset (latest)")
       .output<RegionOfInterest>("roi", "where the detector should look next, full-image pixels")
-      .param(param_double("lead_time_ms", 0.0, 0.0, 60000.0,
-                 "predict the track to now + this: when the ROI will be used, ms (0: the detector starts its next "
-                 "frame right after the zero-time detector -> tracker -> roi chain has run)"))
-      .param(param_double("k_sigma", 3.0, 0.0, 20.0, "margin above the head and below the feet, in standard deviations"))
-      .param(param_double("aspect", 4.0 / 3.0, 0.1, 10.0, "ROI width : height"))
-      .param(param_double("min_height_px", 30.0, 0.0, 1e5, "smallest ROI height, px"))
-      .param(param_double("max_height_factor", 0.0, 0.0, 1e3,
-                 "largest ROI height as a multiple of the predicted person height (0: no bound; the paper's "
-                 "30 % detectability limit gives 3.33)"))
-      .param(param_double("lost_timeout_s", 3.0, 0.0, 1e6, "whole image when the track was not updated for this long, s"))
-      .param(param_double("person_height_mean", 1.69, 0.3, 3.0, "person height prior mean, m"))
-      .param(param_double("person_height_stddev", 0.10, 0.0, 1.0, "person height prior stddev, m"))
-      .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v of the prediction model (as the tracker), s"))
+      .param(ParamSpec::Double("lead_time_ms").def(0.0).range(0.0, 60000.0)
+          .doc("predict the track to now + this: when the ROI will be used, ms (0: the detector starts its next "
+               "frame right after the zero-time detector -> tracker -> roi chain has run)"))
+      .param(ParamSpec::Double("k_sigma").def(3.0).range(0.0, 20.0)
+          .doc("margin above the head and below the feet, in standard deviations"))
+      .param(ParamSpec::Double("aspect").def(4.0 / 3.0).range(0.1, 10.0).doc("ROI width : height"))
+      .param(ParamSpec::Double("min_height_px").def(30.0).range(0.0, 1e5).doc("smallest ROI height, px"))
+      .param(ParamSpec::Double("max_height_factor").def(0.0).range(0.0, 1e3)
+          .doc("largest ROI height as a multiple of the predicted person height (0: no bound; the paper's "
+               "30 % detectability limit gives 3.33)"))
+      .param(ParamSpec::Double("lost_timeout_s").def(3.0).range(0.0, 1e6)
+          .doc("whole image when the track was not updated for this long, s"))
+      .param(ParamSpec::Double("person_height_mean").def(1.69).range(0.3, 3.0).doc("person height prior mean, m"))
+      .param(ParamSpec::Double("person_height_stddev").def(0.10).range(0.0, 1.0).doc("person height prior stddev, m"))
+      .param(ParamSpec::Double("velocity_decay_time_s").def(3.0).range(0.01, 1e9)
+          .doc("T_v of the prediction model (as the tracker), s"))
       .param(list3("velocity_noise", {0.5, 0.5, 0.1}, "velocity noise of the prediction model, m^2/s^3"))
       .param(list3("position_noise", {0.0, 0.0, 0.0}, "position random walk of the prediction model, m^2/s"));
 }

@@ -33,10 +33,13 @@ NodeDescriptor FixedCropNode::describe() {
       .input<CameraInfo>("camera", "image size (latest)")
       .optional_input<BiasEstimate>("bias", "unused (same ports as active_roi)")
       .output<RegionOfInterest>("roi", "the crop, origin kFixed")
-      .param(param_double("center_u", 0.5, 0.0, 1.0, "crop centre column as a fraction of the image width"))
-      .param(param_double("center_v", 0.5, 0.0, 1.0, "crop centre row as a fraction of the image height"))
-      .param(param_double("height_fraction", 1.0, 0.01, 1.0, "crop height as a fraction of the image height"))
-      .param(param_double("aspect", 4.0 / 3.0, 0.1, 10.0, "crop width : height"));
+      .param(ParamSpec::Double("center_u").def(0.5).range(0.0, 1.0)
+          .doc("crop centre column as a fraction of the image width"))
+      .param(ParamSpec::Double("center_v").def(0.5).range(0.0, 1.0)
+          .doc("crop centre row as a fraction of the image height"))
+      .param(ParamSpec::Double("height_fraction").def(1.0).range(0.01, 1.0)
+          .doc("crop height as a fraction of the image height"))
+      .param(ParamSpec::Double("aspect").def(4.0 / 3.0).range(0.1, 10.0).doc("crop width : height"));
 }
 
 Status FixedCropNode::open(const Params& p, const NodeContext&) {

@@ -17,18 +17,17 @@ NodeDescriptor TiledRoiNode::describe() {
       .optional_input<CameraInfo>("camera", "image size (intrinsics.width / height)")
       .output<RegionsOfInterest>("rois", "the tiles (and the whole frame when full_frame_pass)")
       .output<RegionOfInterest>("roi", "the whole frame (for single-ROI consumers)")
-      .param(ParamSpec{"tile_width", ParamType::kInt, std::int64_t{300}, 16.0, 16384.0, {}, {},
-                       "tile width, px: the detector's input width, so tiles are seen at native resolution"})
-      .param(ParamSpec{"tile_height", ParamType::kInt, std::int64_t{300}, 16.0, 16384.0, {}, {},
-                       "tile height, px"})
-      .param(ParamSpec{"overlap", ParamType::kDouble, 0.2, 0.0, 0.9, {}, {},
-                       "fraction of a tile shared with its neighbour (at least; spread evenly)"})
-      .param(ParamSpec{"full_frame_pass", ParamType::kBool, true, {}, {}, {}, {},
-                       "also look at the whole frame (downsampled) for persons larger than a tile"})
-      .param(ParamSpec{"image_width", ParamType::kInt, std::int64_t{0}, 0.0, 1e6, {}, {},
-                       "image width, px, when no camera is connected (0: from camera)"})
-      .param(ParamSpec{"image_height", ParamType::kInt, std::int64_t{0}, 0.0, 1e6, {}, {},
-                       "image height, px, when no camera is connected (0: from camera)"});
+      .param(ParamSpec::Int("tile_width").def(300).range(16.0, 16384.0)
+          .doc("tile width, px: the detector's input width, so tiles are seen at native resolution"))
+      .param(ParamSpec::Int("tile_height").def(300).range(16.0, 16384.0).doc("tile height, px"))
+      .param(ParamSpec::Double("overlap").def(0.2).range(0.0, 0.9)
+          .doc("fraction of a tile shared with its neighbour (at least; spread evenly)"))
+      .param(ParamSpec::Bool("full_frame_pass").def(true)
+          .doc("also look at the whole frame (downsampled) for persons larger than a tile"))
+      .param(ParamSpec::Int("image_width").def(0).range(0.0, 1e6)
+          .doc("image width, px, when no camera is connected (0: from camera)"))
+      .param(ParamSpec::Int("image_height").def(0).range(0.0, 1e6)
+          .doc("image height, px, when no camera is connected (0: from camera)"));
 }
 
 Status TiledRoiNode::open(const Params& p, const NodeContext&) {

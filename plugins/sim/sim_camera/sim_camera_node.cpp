@@ -17,20 +17,20 @@ NodeDescriptor SimCameraNode::describe() {
       .output<CameraInfo>("camera_out",
                           "the camera info the frames were rendered with (once per robot; differs from the "
                           "input's only with scale / width / height)")
-      .param({"scale", ParamType::kDouble, 1.0, 0.05, 8.0, {}, {},
-              "resolution factor on the CameraInfo's size and intrinsics (2: 2040x1086 -> 4080x2172)"})
-      .param({"width", ParamType::kInt, std::int64_t{0}, 0.0, 20000.0, {}, {},
-              "output width, px (0: from scale); with height, intrinsics scaled by width / input width"})
-      .param({"height", ParamType::kInt, std::int64_t{0}, 0.0, 20000.0, {}, {},
-              "output height, px (0: from scale); principal point kept at the same relative place"})
-      .param({"seed", ParamType::kInt, std::int64_t{1}, 0.0, 1e15, {}, {}, "ground texture seed"})
-      .param({"sprite", ParamType::kString, std::string("auto"), {}, {}, {"auto", "vtest0", "vtest1", "silhouette"},
-              {}, "person picture: vtest.avi walkers (Debian opencv-doc), or a drawn silhouette"})
-      .param({"max_rate_hz", ParamType::kDouble, 0.0, 0.0, 1000.0, {}, {},
-              "render at most this often per robot, by capture time (0: every view); skipped views are "
-              "did_not_run"})
-      .param({"vtest_path", ParamType::kString, std::string(), {}, {}, {}, {},
-              "vtest.avi location (empty: $MCDT_VTEST_AVI or Debian's)"});
+      .param(ParamSpec::Double("scale").def(1.0).range(0.05, 8.0)
+          .doc("resolution factor on the CameraInfo's size and intrinsics (2: 2040x1086 -> 4080x2172)"))
+      .param(ParamSpec::Int("width").def(0).range(0.0, 20000.0)
+          .doc("output width, px (0: from scale); with height, intrinsics scaled by width / input width"))
+      .param(ParamSpec::Int("height").def(0).range(0.0, 20000.0)
+          .doc("output height, px (0: from scale); principal point kept at the same relative place"))
+      .param(ParamSpec::Int("seed").def(1).range(0.0, 1e15).doc("ground texture seed"))
+      .param(ParamSpec::String("sprite").def("auto").one_of({"auto", "vtest0", "vtest1", "silhouette"})
+          .doc("person picture: vtest.avi walkers (Debian opencv-doc), or a drawn silhouette"))
+      .param(ParamSpec::Double("max_rate_hz").def(0.0).range(0.0, 1000.0)
+          .doc("render at most this often per robot, by capture time (0: every view); skipped views are "
+               "did_not_run"))
+      .param(ParamSpec::String("vtest_path").def(std::string())
+          .doc("vtest.avi location (empty: $MCDT_VTEST_AVI or Debian's)"));
 }
 
 geometry::CameraIntrinsics SimCameraNode::output_intrinsics(const geometry::CameraIntrinsics& in, double scale,

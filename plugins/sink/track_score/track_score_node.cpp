@@ -23,7 +23,7 @@ NodeDescriptor TrackScoreNode::describe() {
       .input<Track>("tracks", "fused tracks of the robots, by stamp.robot_id of their producer (queue, fan-in)")
       .optional_input<Detections>("detections", "detector outputs of the robots, for NND (queue, fan-in)")
       .input<GroundTruth>("truth", "the simulator's truth")
-      .param({"skip_s", ParamType::kDouble, 0.0, 0.0, 1e9, {}, {}, "ignore track estimates before this time, s"});
+      .param(ParamSpec::Double("skip_s").def(0.0).range(0.0, 1e9).doc("ignore track estimates before this time, s"));
 }
 
 Status TrackScoreNode::open(const Params& p, const NodeContext&) {

@@ -113,7 +113,7 @@ Result<CameraInfo> read_camera_info(const std::string& path) {
 
 NodeDescriptor VideoSource::describe() {
   auto str = [](const char* n, const char* def, std::vector<std::string> ch, const char* doc) {
-    return ParamSpec{n, ParamType::kString, std::string(def), {}, {}, std::move(ch), {}, doc};
+    return ParamSpec::String(n).def(std::string(def)).one_of(std::move(ch)).doc(doc);
   };
   return NodeDescriptor("video", NodeKind::kSource,
                         "Frames from a video file or camera (cv::VideoCapture), with camera info and an "
@@ -121,19 +121,18 @@ NodeDescriptor VideoSource::describe() {
       .output<Frame>("image", "the frame (bgr8), stamped with its capture time and index")
       .output<CameraInfo>("camera", "camera info, with each frame")
       .output<PoseWithCovariance>("pose", "the pose log interpolated at the frame time (only with pose_log)")
-      .param(ParamSpec{"path", ParamType::kString, std::nullopt, {}, {}, {}, {},
-                       "video file, or `camera:N` for capture device N (required)"})
-      .param(ParamSpec{"fps", ParamType::kDouble, 0.0, 0.0, 1000.0, {}, {},
-                       "frame rate, Hz (0: the file's; 30 when the file does not say)"})
+      .param(ParamSpec::String("path").doc("video file, or `camera:N` for capture device N (required)"))
+      .param(ParamSpec::Double("fps").def(0.0).range(0.0, 1000.0)
+          .doc("frame rate, Hz (0: the file's; 30 when the file does not say)"))
       .param(str("pace", "file_time", {"file_time", "tick"},
                  "file_time: emit frames when due by their time (drop when ticks are slow); tick: one frame per tick"))
-      .param(ParamSpec{"start_s", ParamType::kDouble, 0.0, 0.0, 1e7, {}, {}, "skip this many seconds of video"})
-      .param(ParamSpec{"max_frames", ParamType::kInt, std::int64_t{0}, 0.0, 1e12, {}, {},
-                       "end of stream after this many frames (0: end of the file)"})
-      .param(ParamSpec{"loop", ParamType::kBool, false, {}, {}, {}, {}, "restart at the end of the file"})
+      .param(ParamSpec::Double("start_s").def(0.0).range(0.0, 1e7).doc("skip this many seconds of video"))
+      .param(ParamSpec::Int("max_frames").def(0).range(0.0, 1e12)
+          .doc("end of stream after this many frames (0: end of the file)"))
+      .param(ParamSpec::Bool("loop").def(false).doc("restart at the end of the file"))
       .param(str("camera_info", "", {}, "camera-info YAML (ROS camera_calibration style); empty: from hfov_deg"))
-      .param(ParamSpec{"hfov_deg", ParamType::kDouble, 60.0, 1.0, 179.0, {}, {},
-                       "horizontal field of view when no camera_info is given (ideal pinhole, reference mount)"})
+      .param(ParamSpec::Double("hfov_deg").def(60.0).range(1.0, 179.0)
+          .doc("horizontal field of view when no camera_info is given (ideal pinhole, reference mount)"))
       .param(str("camera_id", "", {}, "camera id written on frames (default: the camera info's, else the node name)"))
       .param(str("pose_log", "", {}, "pose log CSV t,x,y,z,roll,pitch,yaw[,6 variances] in video time; empty: none"));
 }

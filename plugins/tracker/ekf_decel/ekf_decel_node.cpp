@@ -48,27 +48,33 @@ NodeDescriptor EkfDecelNode::describe() {
       .input<WorldMeasurements>("measurements",
                                 "world measurements from this and other robots (use policy: queue)")
       .output<Track>("track", "the fused track after every processed message")
-      .param(param_double("velocity_decay_time_s", 3.0, 0.01, 1e9, "T_v: velocity decays to 10 % in this time, s"))
-      .param(param_list("velocity_noise", {0.5, 0.5, 0.1}, 0.0, 1e6, "velocity variance added per second (x, y, z), m^2/s^3"))
-      .param(param_list("position_noise", {0.0, 0.0, 0.0}, 0.0, 1e6, "extra position random walk (x, y, z), m^2/s"))
-      .param(param_list("initial_variance", {100, 100, 10, 1, 1, 0.5}, 1e-9, 1e9,
-                  "initial covariance diagonal [x, y, z, vx, vy, vz], m^2 and (m/s)^2"))
-      .param(param_double("init_inflation", 4.0, 1.0, 1e6,
-                 "a new track's position covariance bounds init_inflation * Q of its first measurement"))
-      .param(param_int("cache_size", 30, 1, 10000, "out-of-sequence cache length, measurements"))
-      .param(param_double("gate_probability", 0.99, 0.5, 0.999999, "chi-square(3) gate: a true measurement passes with this probability"))
-      .param(param_int("confirm_count", 2, 0, 1000, "gated updates before the track is reported initialized"))
-      .param(param_bool("depth_rescale", false,
-                        "scale each measurement's covariance to the predicted depth (removes the bias toward the "
-                        "camera of depth-dependent weights; makes late-measurement re-filtering approximate)"))
-      .param(ParamSpec{"update_space", ParamType::kString, std::string("world"), {}, {}, {"world", "image"}, {},
-                       "update with z and Q (world) or with the measurement's box in pixels by an iterated EKF "
-                       "(image; needs box_to_world's attach_box)"})
-      .param(param_double("reset_gap_s", 10.0, 0.01, 1e9, "a message this much newer than the track restarts it, s"))
-      .param(param_double("backward_jump_s", 1.0, 0.0, 1e9,
-                 "a message older than the cache by more than this (a clock jump) restarts the track, s"))
-      .param(param_int("reinit_after_rejections", 5, 0, 100000,
-                     "restart from the newest after this many consecutive gated-out measurements (0: never)"));
+      .param(ParamSpec::Double("velocity_decay_time_s").def(3.0).range(0.01, 1e9)
+          .doc("T_v: velocity decays to 10 % in this time, s"))
+      .param(ParamSpec::DoubleList("velocity_noise").def({0.5, 0.5, 0.1}).range(0.0, 1e6).length(3)
+          .doc("velocity variance added per second (x, y, z), m^2/s^3"))
+      .param(ParamSpec::DoubleList("position_noise").def({0.0, 0.0, 0.0}).range(0.0, 1e6).length(3)
+          .doc("extra position random walk (x, y, z), m^2/s"))
+      .param(ParamSpec::DoubleList("initial_variance").def({100, 100, 10, 1, 1, 0.5}).range(1e-9, 1e9).length(6)
+          .doc("initial covariance diagonal [x, y, z, vx, vy, vz], m^2 and (m/s)^2"))
+      .param(ParamSpec::Double("init_inflation").def(4.0).range(1.0, 1e6)
+          .doc("a new track's position covariance bounds init_inflation * Q of its first measurement"))
+      .param(ParamSpec::Int("cache_size").def(30).range(1, 10000).doc("out-of-sequence cache length, measurements"))
+      .param(ParamSpec::Double("gate_probability").def(0.99).range(0.5, 0.999999)
+          .doc("chi-square(3) gate: a true measurement passes with this probability"))
+      .param(ParamSpec::Int("confirm_count").def(2).range(0, 1000)
+          .doc("gated updates before the track is reported initialized"))
+      .param(ParamSpec::Bool("depth_rescale").def(false)
+          .doc("scale each measurement's covariance to the predicted depth (removes the bias toward the "
+               "camera of depth-dependent weights; makes late-measurement re-filtering approximate)"))
+      .param(ParamSpec::String("update_space").def("world").one_of({"world", "image"})
+          .doc("update with z and Q (world) or with the measurement's box in pixels by an iterated EKF "
+               "(image; needs box_to_world's attach_box)"))
+      .param(ParamSpec::Double("reset_gap_s").def(10.0).range(0.01, 1e9)
+          .doc("a message this much newer than the track restarts it, s"))
+      .param(ParamSpec::Double("backward_jump_s").def(1.0).range(0.0, 1e9)
+          .doc("a message older than the cache by more than this (a clock jump) restarts the track, s"))
+      .param(ParamSpec::Int("reinit_after_rejections").def(5).range(0, 100000)
+          .doc("restart from the newest after this many consecutive gated-out measurements (0: never)"));
 }
 
 Status EkfDecelNode::open(const Params& p, const NodeContext& context) {

@@ -12,14 +12,14 @@ NodeDescriptor LinkNode<Message>::describe_as(const char* type_name, const char*
                             ": forwards each packet after latency + |N(0, jitter)|, or loses it.")
       .template input<Message>("in", "packets to send")
       .template output<Message>("out", "packets received, same stamp")
-      .param({"latency_ms", ParamType::kDouble, 0.0, 0.0, 60000.0, {}, {}, "fixed delay, ms"})
-      .param({"jitter_ms", ParamType::kDouble, 0.0, 0.0, 60000.0, {}, {},
-              "stddev of an extra half-normal delay, ms (reorders packets)"})
-      .param({"loss", ParamType::kDouble, 0.0, 0.0, 1.0, {}, {}, "probability that a packet is lost"})
-      .param({"drop_from_robot", ParamType::kInt, std::int64_t{0}, 0.0, 1e6, {}, {},
-              "fault injection: stop forwarding this robot's packets (0: none) ..."})
-      .param({"drop_after_s", ParamType::kDouble, -1.0, -1.0, 1e9, {}, {},
-              "... from this capture time on, s (negative: never)"});
+      .param(ParamSpec::Double("latency_ms").def(0.0).range(0.0, 60000.0).doc("fixed delay, ms"))
+      .param(ParamSpec::Double("jitter_ms").def(0.0).range(0.0, 60000.0)
+          .doc("stddev of an extra half-normal delay, ms (reorders packets)"))
+      .param(ParamSpec::Double("loss").def(0.0).range(0.0, 1.0).doc("probability that a packet is lost"))
+      .param(ParamSpec::Int("drop_from_robot").def(0).range(0.0, 1e6)
+          .doc("fault injection: stop forwarding this robot's packets (0: none) ..."))
+      .param(ParamSpec::Double("drop_after_s").def(-1.0).range(-1.0, 1e9)
+          .doc("... from this capture time on, s (negative: never)"));
 }
 
 template <class Message>

@@ -51,13 +51,13 @@ struct ParamSpec {
   std::optional<std::size_t> list_size;     ///< exact length of a list, when fixed
   std::string description;                  ///< one sentence, with the unit
 
-  static ParamSpec Bool(std::string name) { return {std::move(name), ParamType::kBool}; }
-  static ParamSpec Int(std::string name) { return {std::move(name), ParamType::kInt}; }
-  static ParamSpec Double(std::string name) { return {std::move(name), ParamType::kDouble}; }
-  static ParamSpec String(std::string name) { return {std::move(name), ParamType::kString}; }
-  static ParamSpec DoubleList(std::string name) { return {std::move(name), ParamType::kDoubleList}; }
-  static ParamSpec IntList(std::string name) { return {std::move(name), ParamType::kIntList}; }
-  static ParamSpec StringList(std::string name) { return {std::move(name), ParamType::kStringList}; }
+  static ParamSpec Bool(std::string name) { return typed(std::move(name), ParamType::kBool); }
+  static ParamSpec Int(std::string name) { return typed(std::move(name), ParamType::kInt); }
+  static ParamSpec Double(std::string name) { return typed(std::move(name), ParamType::kDouble); }
+  static ParamSpec String(std::string name) { return typed(std::move(name), ParamType::kString); }
+  static ParamSpec DoubleList(std::string name) { return typed(std::move(name), ParamType::kDoubleList); }
+  static ParamSpec IntList(std::string name) { return typed(std::move(name), ParamType::kIntList); }
+  static ParamSpec StringList(std::string name) { return typed(std::move(name), ParamType::kStringList); }
 
   ParamSpec& def(bool v) { return set_default(v); }
   ParamSpec& def(int v) { return set_default(std::int64_t{v}); }
@@ -111,28 +111,16 @@ struct ParamSpec {
   }
 
  private:
+  static ParamSpec typed(std::string name, ParamType type) {
+    ParamSpec p;
+    p.name = std::move(name);
+    p.type = type;
+    return p;
+  }
   /// Stores `v` as the declared type: integers widen to doubles for Double and
   /// DoubleList; anything else is kept as given (check_param reports a mismatch).
   ParamSpec& set_default(ParamValue v);
 };
-
-/// Older shorthands, kept until every plugin uses the fluent style above.
-inline ParamSpec param_double(std::string name, double def, double min, double max, std::string doc) {
-  return ParamSpec::Double(std::move(name)).def(def).range(min, max).doc(std::move(doc));
-}
-inline ParamSpec param_int(std::string name, std::int64_t def, double min, double max, std::string doc) {
-  return ParamSpec::Int(std::move(name)).def(def).range(min, max).doc(std::move(doc));
-}
-inline ParamSpec param_bool(std::string name, bool def, std::string doc) {
-  return ParamSpec::Bool(std::move(name)).def(def).doc(std::move(doc));
-}
-inline ParamSpec param_string(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
-  return ParamSpec::String(std::move(name)).def(std::move(def)).one_of(std::move(choices)).doc(std::move(doc));
-}
-inline ParamSpec param_list(std::string name, std::vector<double> def, double min, double max, std::string doc) {
-  const std::size_t n = def.size();
-  return ParamSpec::DoubleList(std::move(name)).def(std::move(def)).range(min, max).length(n).doc(std::move(doc));
-}
 
 /// What check_param found wrong: "expected <expected>, got <got>".
 struct ParamError {

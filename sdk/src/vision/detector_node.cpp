@@ -92,14 +92,13 @@ NodeDescriptor detector_node_descriptor(const std::string& type_name, const std:
       .optional_input<RegionsOfInterest>("rois",
                                          "several regions for this frame (tiles); precedence over `roi`")
       .output<Detections>("detections", "boxes in full-image pixels, with the region looked at")
-      .param(ParamSpec{"interpolation", ParamType::kString, std::string("linear"), {}, {},
-                       {"linear", "area", "pyr_linear", "nearest"}, {},
-                       "ROI resize: linear (cost ~ detector input), area / pyr_linear (anti-aliased, cost ~ ROI "
-                       "pixels), nearest"})
-      .param(ParamSpec{"merge_iou", ParamType::kDouble, 0.5, 0.0, 1.0, {}, {},
-                       "NMS IoU threshold merging boxes of several regions of one frame"})
-      .param(ParamSpec{"max_regions", ParamType::kInt, std::int64_t{4096}, 1.0, 1e6, {}, {},
-                       "most regions accepted in one frame (more is an error)"});
+      .param(ParamSpec::String("interpolation").def("linear").one_of({"linear", "area", "pyr_linear", "nearest"})
+          .doc("ROI resize: linear (cost ~ detector input), area / pyr_linear (anti-aliased, cost ~ ROI "
+               "pixels), nearest"))
+      .param(ParamSpec::Double("merge_iou").def(0.5).range(0.0, 1.0)
+          .doc("NMS IoU threshold merging boxes of several regions of one frame"))
+      .param(ParamSpec::Int("max_regions").def(4096).range(1.0, 1e6)
+          .doc("most regions accepted in one frame (more is an error)"));
 }
 
 Result<DetectorRunOptions> detector_run_options(const Params& p) {

@@ -11,7 +11,7 @@ class NeedsDep : public mcdt_test::TestSource {
   static mcdt::NodeDescriptor describe() {
     return mcdt::NodeDescriptor("needs_dep_node", mcdt::NodeKind::kSource, "Needs libmcdt_test_dep.")
         .output<mcdt::Scalar>("out", "counter")
-        .param({"v", mcdt::ParamType::kInt, std::int64_t{mcdt_test_dep_value()}, {}, {}, {}, {}, "x"});
+        .param(mcdt::ParamSpec::Int("v").def(mcdt_test_dep_value()).doc("x"));
   }
 };
 }  // namespace

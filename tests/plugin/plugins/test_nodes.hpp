@@ -14,7 +14,7 @@ class TestSource : public mcdt::Node {
   static mcdt::NodeDescriptor describe() {
     return mcdt::NodeDescriptor("test_source", mcdt::NodeKind::kSource, "Emits a counter.")
         .output<mcdt::Scalar>("out", "counter")
-        .param({"start", mcdt::ParamType::kDouble, 0.0, {}, {}, {}, {}, "first value"});
+        .param(mcdt::ParamSpec::Double("start").def(0.0).doc("first value"));
   }
   mcdt::Status process(mcdt::ProcessContext& ctx) override {
     ctx.emit("out", mcdt::Scalar{n_++});
