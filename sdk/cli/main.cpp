@@ -1,11 +1,14 @@
 // mcdt: the command line tool.
 //
 //   mcdt run FILE [--seed N] [--duration S] [--mode deterministic|realtime] [--overlay FILE]...
-//                 [--plugin-path DIR]...
+//                 [--plugin-path DIR]... [--report DIR]
 //   mcdt validate FILE [--overlay FILE]... [--plugin-path DIR]...
 //   mcdt plugins [--plugin-path DIR]...
 //   mcdt inspect TYPE [--plugin-path DIR]...
+//   mcdt run FLEET --robot NAME [--domain D] [--team T] [--epoch UNIX_S] ...   (robot_command.hpp)
+//   mcdt launch FLEET [--duration S] [--log-dir DIR] [-- RUN OPTIONS]        (launch_command.hpp)
 //   mcdt eval FILE [--seeds N] [--jobs J] [--out DIR] [--duration S] [--scenario NAME]... [--dataset NAME]...
+//             [--overlay FILE]...
 //
 // Exit codes: 0 success; 1 usage, configuration or lookup error (nothing ran);
 // 2 the run started and failed.
@@ -34,6 +37,10 @@
 #include <mcdt/version.hpp>
 
 #include "eval_command.hpp"
+#include "launch_command.hpp"
+#include "progress.hpp"
+#include "report_command.hpp"
+#include "robot_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -263,7 +270,7 @@ void print_summary(const mcdt::RunSummary& s) {
 }
 
 int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_t> seed, std::optional<double> duration,
-            const std::string& mode) {
+            const std::string& mode, const std::string& report_dir, mcdt::cli::RobotArgs& robot) {
   auto reg = std::make_shared<mcdt::PluginRegistry>();
   if (!load_plugins(*reg, c)) return 1;
   mcdt::Diagnostics diags;
@@ -274,6 +281,12 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
     return 1;
   }
   if (!apply_overlays(*spec, *reg, c)) return 1;
+  mcdt::PipelineSpec run_spec = std::move(*spec).release();  // --robot changes it; from_spec validates it
+  if (robot.active())
+    if (mcdt::Status st = mcdt::cli::make_robot_process(run_spec, *reg, robot, mode); !st.ok()) {
+      fmt::print(stderr, "error: --robot {}: {}\n", robot.robot, st.message());
+      return 1;
+    }
   mcdt::EngineOptions opts;
   opts.load_default_plugins = false;  // already in `reg`
   opts.seed = seed;
@@ -287,35 +300,32 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   if (mode == "deterministic") opts.mode = mcdt::SchedulerMode::kDeterministic;
   if (mode == "realtime") opts.mode = mcdt::SchedulerMode::kRealtime;
 
-  auto engine = mcdt::Engine::from_spec(std::move(*spec), reg, opts);
+  auto engine = mcdt::Engine::from_spec(std::move(run_spec), reg, opts);
   if (!engine) {
     fmt::print(stderr, "error: {}\n", engine.status().message());
     return 1;
   }
   mcdt::Engine& e = **engine;
-  const bool tty = isatty(fileno(stderr)) != 0;
-  bool progress_shown = false;
-  if (tty) {
-    e.set_progress_callback(
-        [&progress_shown](const mcdt::Progress& p) {
-          const double sim = mcdt::seconds(p.now);
-          const double speed = p.wall_seconds > 0 ? sim / p.wall_seconds : 0.0;
-          std::string total = p.duration ? fmt::format(" / {:.2f}", mcdt::seconds(*p.duration)) : std::string();
-          fmt::print(stderr, "\r\033[K[mcdt] sim {:.2f}{} s | wall {:.1f} s | x{:.1f}", sim, total, p.wall_seconds,
-                     speed);
-          std::fflush(stderr);
-          progress_shown = true;
-        },
-        0.5);
+  std::unique_ptr<mcdt::cli::RunReport> report;
+  if (!report_dir.empty()) {
+    auto r = mcdt::cli::RunReport::attach(e, report_dir);
+    if (!r) {
+      fmt::print(stderr, "error: {}\n", r.status().message());
+      return 1;
+    }
+    report = std::move(*r);
   }
+  mcdt::cli::ProgressLine line(isatty(fileno(stderr)) != 0);
+  mcdt::cli::show_run_progress(e, line);
   g_engine = &e;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  mcdt::cli::wait_for_fleet_start(robot);
   mcdt::RunSummary summary = e.run();
   g_engine = nullptr;
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (progress_shown) fmt::print(stderr, "\r\033[K");
+  line.finish();
 
   std::fflush(stdout);
   fmt::print("\n");
@@ -332,6 +342,13 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   if (!summary.status.ok()) {
     fmt::print(stderr, "error: run failed: {}\n", summary.status.message());
     return 2;
+  }
+  if (report) {
+    std::fflush(stdout);
+    if (mcdt::Status st = report->write(); !st.ok()) {
+      fmt::print(stderr, "error: {}\n", st.message());
+      return 2;
+    }
   }
   return 0;
 }
@@ -360,7 +377,12 @@ int main(int argc, char** argv) {
   run->add_option("--overlay", common.overlays, "Apply an overlay file (an ablation) after loading; repeatable")
       ->type_name("FILE")
       ->allow_extra_args(false);
+  std::string report_dir;
+  run->add_option("--report", report_dir, "Write top-down maps (SVG) of a simulated fleet run into DIR")
+      ->type_name("DIR");
   add_common(run, common);
+  mcdt::cli::RobotArgs robot_args;
+  mcdt::cli::add_robot_options(run, robot_args);
 
   auto* validate = app.add_subcommand("validate", "Only load and validate a file; print every diagnostic");
   validate->add_option("FILE", file, "Pipeline or fleet YAML file")->required();
@@ -388,8 +410,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   eval->add_option("--scenario", eval_args.scenarios, "Only this scenario; repeatable")->allow_extra_args(false);
   eval->add_option("--dataset", eval_args.datasets, "Only this dataset; repeatable")->allow_extra_args(false);
+  eval->add_option("--overlay", eval_args.overlays, "Apply this overlay to every run (before the dataset's); repeatable")
+      ->allow_extra_args(false);
   eval->add_option("--plugin-path,-P", eval_args.plugin_paths, "Also load plugins from DIR; repeatable")
       ->allow_extra_args(false);
+
+  mcdt::cli::LaunchArgs launch_args;
+  auto* launch = mcdt::cli::add_launch_command(app, launch_args);
 
   try {
     app.parse(argc, argv);
@@ -399,10 +426,11 @@ int main(int argc, char** argv) {
   mcdt::set_log_level(verbose ? mcdt::LogLevel::kDebug : quiet ? mcdt::LogLevel::kError : mcdt::LogLevel::kWarning);
   spdlog::set_pattern("[%l] %v");
 
-  if (*run) return cmd_run(file, common, seed, duration, mode);
+  if (*run) return cmd_run(file, common, seed, duration, mode, report_dir, robot_args);
   if (*validate) return cmd_validate(file, common);
   if (*plugins) return cmd_plugins(common);
   if (*inspect) return cmd_inspect(type, common);
   if (*eval) return mcdt::cli::run_eval(eval_args);
+  if (*launch) return mcdt::cli::run_launch(launch_args);
   return 1;
 }

@@ -486,6 +486,25 @@ TEST(Diagnostics, Format) {
 
 // --- overrides: one implementation for fleets and overlays ---
 
+mcdt::Result<mcdt::ValidatedPipeline> load_good_fleet(mcdt::PluginRegistry& reg) {
+  reg.add_static(config_test::fake_manifest(), "<config_test>");
+  mcdt::Diagnostics d;
+  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
+  EXPECT_TRUE(fleet.ok()) << d.str();
+  return fleet;
+}
+
+/// A one-node spec built in code, validated.
+mcdt::Result<mcdt::ValidatedPipeline> validated_source(mcdt::PluginRegistry& reg) {
+  reg.add_static(config_test::fake_manifest());
+  mcdt::PipelineSpec spec;
+  spec.nodes.push_back(node("src", "fake_source"));
+  mcdt::Diagnostics d;
+  auto v = mcdt::validate_pipeline(spec, reg, d);
+  EXPECT_TRUE(v.ok()) << d.str();
+  return v;
+}
+
 std::string write_temp(const std::string& name, const std::string& text) {
   const fs::path dir = fs::temp_directory_path() / ("mcdt_cfg_" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -515,10 +534,8 @@ TEST(Overrides, FleetValueIsCheckedWhereWritten) {
 // overlay leaves the pipeline as it was.
 TEST(Overrides, OverlayValueIsCheckedLikeAFleetOverride) {
   mcdt::PluginRegistry reg;
-  reg.add_static(config_test::fake_manifest(), "<config_test>");
-  mcdt::Diagnostics d;
-  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
-  ASSERT_TRUE(fleet.ok()) << d.str();
+  auto fleet = load_good_fleet(reg);
+  ASSERT_TRUE(fleet.ok());
   const std::string overlay = write_temp("bad_overlay.yaml",
                                          "overlay: bad\noverrides:\n  \"*/camera.fy\": -3\n  \"mav1/det.gain\": 2\n");
   mcdt::Diagnostics od;
@@ -534,10 +551,8 @@ TEST(Overrides, OverlayValueIsCheckedLikeAFleetOverride) {
 
 TEST(Overrides, OverlayChangesTypeAndParametersInAnyOrder) {
   mcdt::PluginRegistry reg;
-  reg.add_static(config_test::fake_manifest(), "<config_test>");
-  mcdt::Diagnostics d;
-  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
-  ASSERT_TRUE(fleet.ok()) << d.str();
+  auto fleet = load_good_fleet(reg);
+  ASSERT_TRUE(fleet.ok());
   const std::string overlay = write_temp(
       "swap.yaml", "overlay: swap\noverrides:\n  \"*/det.mode\": square\n  \"*/det.plugin\": fake_gain\n"
                    "  \"mav2/camera.fx\": 900\n");
@@ -551,10 +566,8 @@ TEST(Overrides, OverlayChangesTypeAndParametersInAnyOrder) {
 
 TEST(Overrides, UnknownNodeListsTheNodes) {
   mcdt::PluginRegistry reg;
-  reg.add_static(config_test::fake_manifest(), "<config_test>");
-  mcdt::Diagnostics d;
-  auto fleet = mcdt::load_config_file(data("good/fleet.yaml"), reg, d);
-  ASSERT_TRUE(fleet.ok()) << d.str();
+  auto fleet = load_good_fleet(reg);
+  ASSERT_TRUE(fleet.ok());
   const std::string overlay = write_temp("typo.yaml", "overlay: t\noverrides:\n  \"mav1/cmera.fx\": 1\n");
   mcdt::Diagnostics od;
   ASSERT_FALSE(mcdt::apply_overlay_file(*fleet, overlay, reg, od).ok());
@@ -567,12 +580,8 @@ TEST(Overrides, UnknownNodeListsTheNodes) {
 
 TEST(ValidatedPipeline, GivesTheSpecBackToChangeAndValidateAgain) {
   mcdt::PluginRegistry reg;
-  reg.add_static(config_test::fake_manifest());
-  mcdt::PipelineSpec spec;
-  spec.nodes.push_back(node("src", "fake_source"));
-  mcdt::Diagnostics d;
-  auto v = mcdt::validate_pipeline(spec, reg, d);
-  ASSERT_TRUE(v.ok()) << d.str();
+  auto v = validated_source(reg);
+  ASSERT_TRUE(v.ok());
   EXPECT_FALSE(v->declares_default_executor());
   mcdt::PipelineSpec changed = std::move(*v).release();
   changed.nodes[0].params.set("rate", 5000.0);
@@ -584,12 +593,8 @@ TEST(ValidatedPipeline, GivesTheSpecBackToChangeAndValidateAgain) {
 
 TEST(ValidatedPipeline, DurationMustStayPositive) {
   mcdt::PluginRegistry reg;
-  reg.add_static(config_test::fake_manifest());
-  mcdt::PipelineSpec spec;
-  spec.nodes.push_back(node("src", "fake_source"));
-  mcdt::Diagnostics d;
-  auto v = mcdt::validate_pipeline(spec, reg, d);
-  ASSERT_TRUE(v.ok()) << d.str();
+  auto v = validated_source(reg);
+  ASSERT_TRUE(v.ok());
   EXPECT_FALSE(v->set_duration(0).ok());
   EXPECT_FALSE((*v)->duration.has_value());
   EXPECT_TRUE(v->set_duration(mcdt::from_seconds(2.0)).ok());

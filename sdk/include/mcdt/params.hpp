@@ -122,6 +122,25 @@ struct ParamSpec {
   ParamSpec& set_default(ParamValue v);
 };
 
+/// The shorthands of before the fluent style, kept only so that code written against
+/// them still builds; nothing in the tree uses them (new code: ParamSpec::Double(...)).
+inline ParamSpec param_double(std::string name, double def, double min, double max, std::string doc) {
+  return ParamSpec::Double(std::move(name)).def(def).range(min, max).doc(std::move(doc));
+}
+inline ParamSpec param_int(std::string name, std::int64_t def, double min, double max, std::string doc) {
+  return ParamSpec::Int(std::move(name)).def(def).range(min, max).doc(std::move(doc));
+}
+inline ParamSpec param_bool(std::string name, bool def, std::string doc) {
+  return ParamSpec::Bool(std::move(name)).def(def).doc(std::move(doc));
+}
+inline ParamSpec param_string(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
+  return ParamSpec::String(std::move(name)).def(std::move(def)).one_of(std::move(choices)).doc(std::move(doc));
+}
+inline ParamSpec param_list(std::string name, std::vector<double> def, double min, double max, std::string doc) {
+  const std::size_t n = def.size();
+  return ParamSpec::DoubleList(std::move(name)).def(std::move(def)).range(min, max).length(n).doc(std::move(doc));
+}
+
 /// What check_param found wrong: "expected <expected>, got <got>".
 struct ParamError {
   std::string expected;  ///< "a number in [0, 1]", "a number (finite)"
