@@ -51,7 +51,8 @@ SeedResult run_seed(const Variant& v, std::uint64_t seed, const std::shared_ptr<
   auto spec = mcdt::load_config_file(kPipelines + "two_drones_moving.yaml", *registry, diags);
   if (!spec) return out;
   if (v.overlay && !mcdt::apply_overlay_file(*spec, kPipelines + v.overlay, *registry, diags).ok()) return out;
-  for (auto& n : spec->nodes) {
+  mcdt::PipelineSpec study = std::move(*spec).release();  // changed below, validated again by from_spec
+  for (auto& n : study.nodes) {
     if (n.name == "world/sim") {
       n.params.set("scenario", std::string("random_walk"));
       n.params.set("person_speed", 1.6);
@@ -64,7 +65,7 @@ SeedResult run_seed(const Variant& v, std::uint64_t seed, const std::shared_ptr<
   options.load_default_plugins = false;
   options.seed = seed;
   options.duration = mcdt::from_seconds(kDuration);
-  auto engine = mcdt::Engine::from_spec(std::move(*spec), registry, options);
+  auto engine = mcdt::Engine::from_spec(std::move(study), registry, options);
   if (!engine) return out;
   long sep_samples = 0, sep_held = 0, frames = 0, in_view = 0, tail_samples = 0, tail_frames = 0, tail_in_view = 0;
   double tail_error = 0;

@@ -31,7 +31,7 @@ std::vector<std::string> robot_names(const LaunchArgs& a) {
   for (const auto& d : diags.all()) fmt::print(stderr, "{}\n", d.str());
   std::vector<std::string> names;
   if (!spec) return names;
-  for (const auto& n : spec->nodes) {
+  for (const auto& n : (*spec)->nodes) {
     const auto slash = n.name.find('/');
     if (n.robot_id == 0 || slash == std::string::npos) continue;
     const std::string r = n.name.substr(0, slash);

@@ -94,7 +94,7 @@ std::string num(double d) {
 }
 
 /// Applies --overlay files in order; prints their diagnostics.
-bool apply_overlays(mcdt::PipelineSpec& spec, const mcdt::PluginRegistry& reg, const Common& c) {
+bool apply_overlays(mcdt::ValidatedPipeline& spec, const mcdt::PluginRegistry& reg, const Common& c) {
   for (const auto& o : c.overlays) {
     mcdt::Diagnostics d;
     mcdt::Status st = mcdt::apply_overlay_file(spec, o, reg, d);
@@ -122,14 +122,14 @@ int cmd_validate(const std::string& file, const Common& c) {
     return 1;
   }
   if (!apply_overlays(*spec, reg, c)) return 1;
+  const mcdt::PipelineSpec& s = spec->spec();
   std::size_t edges = 0;
-  for (const auto& n : spec->nodes) edges += n.inputs.size();
+  for (const auto& n : s.nodes) edges += n.inputs.size();
   fmt::print("{}: OK: {} '{}', {} nodes, {} edges, {} mode\n", file,
-             std::any_of(spec->nodes.begin(), spec->nodes.end(), [](const mcdt::NodeSpec& n) { return n.robot_id != 0; })
+             std::any_of(s.nodes.begin(), s.nodes.end(), [](const mcdt::NodeSpec& n) { return n.robot_id != 0; })
                  ? "fleet"
                  : "pipeline",
-             spec->name,
-             spec->nodes.size(), edges, mcdt::to_string(spec->mode));
+             s.name, s.nodes.size(), edges, mcdt::to_string(s.mode));
   return 0;
 }
 
@@ -221,7 +221,7 @@ int cmd_inspect(const std::string& type, const Common& c) {
     std::string def = p.default_value ? mcdt::to_string(*p.default_value) : "(required)";
     std::string range = param_range(p);
     fmt::print("  {:<{}}  {:<11}  default {:<10}{}  {}\n", p.name, wp, mcdt::to_string(p.type), def,
-               range.empty() ? "" : "  " + range, p.doc);
+               range.empty() ? "" : "  " + range, p.description);
   }
   return 0;
 }
@@ -295,8 +295,9 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
     return 1;
   }
   if (!apply_overlays(*spec, *reg, c)) return 1;
+  mcdt::PipelineSpec run_spec = std::move(*spec).release();  // --robot changes it; from_spec validates it
   if (robot.active())
-    if (mcdt::Status st = mcdt::cli::make_robot_process(*spec, *reg, robot, mode); !st.ok()) {
+    if (mcdt::Status st = mcdt::cli::make_robot_process(run_spec, *reg, robot, mode); !st.ok()) {
       fmt::print(stderr, "error: --robot {}: {}\n", robot.robot, st.message());
       return 1;
     }
@@ -313,7 +314,7 @@ int cmd_run(const std::string& file, const Common& c, std::optional<std::uint64_
   if (mode == "deterministic") opts.mode = mcdt::SchedulerMode::kDeterministic;
   if (mode == "realtime") opts.mode = mcdt::SchedulerMode::kRealtime;
 
-  auto engine = mcdt::Engine::from_spec(std::move(*spec), reg, opts);
+  auto engine = mcdt::Engine::from_spec(std::move(run_spec), reg, opts);
   if (!engine) {
     fmt::print(stderr, "error: {}\n", engine.status().message());
     return 1;

@@ -39,7 +39,7 @@ Result<Params> make_params(const NodeDescriptor& d, const std::map<std::string, 
     auto spec = std::find_if(d.params().begin(), d.params().end(), [&](const ParamSpec& s) { return s.name == name; });
     if (spec == d.params().end()) return Internal(d.type_name() + " has no parameter " + name);
     auto checked = check_param(*spec, value);
-    if (auto* err = std::get_if<std::string>(&checked)) return InvalidArgument(d.type_name() + "." + name + ": " + *err);
+    if (auto* err = std::get_if<ParamError>(&checked)) return InvalidArgument(d.type_name() + "." + name + ": " + err->str());
     p.set(name, std::get<ParamValue>(checked));
   }
   return p;

@@ -90,14 +90,15 @@ ThreeDroneRun run_three_drones(std::uint64_t seed, bool queue_teammates) {
     ADD_FAILURE() << diags.str();
     return out;
   }
-  for (auto& n : spec->nodes)
+  mcdt::PipelineSpec changed = std::move(*spec).release();  // validated again by from_spec
+  for (auto& n : changed.nodes)
     for (auto& in : n.inputs)
       if (in.port == "teammates" && queue_teammates) in.policy = mcdt::InputPolicy::kQueue, in.queue_size = 64;
   mcdt::EngineOptions options;
   options.load_default_plugins = false;
   options.seed = seed;
   options.duration = mcdt::from_seconds(60.0);
-  auto engine = mcdt::Engine::from_spec(std::move(*spec), registry, options);
+  auto engine = mcdt::Engine::from_spec(std::move(changed), registry, options);
   if (!engine) {
     ADD_FAILURE() << engine.status().to_string();
     return out;

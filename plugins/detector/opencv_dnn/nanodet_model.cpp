@@ -39,7 +39,7 @@ std::map<std::string, ParamValue> nanodet_params(const std::string& onnx_path) {
       {"input_height", std::int64_t{416}},
       {"mean", std::vector<double>{103.53, 116.28, 123.675}},
       {"std", std::vector<double>{57.375, 57.12, 58.395}},
-      {"person_class_ids", std::vector<double>{0}},
+      {"person_class_ids", std::vector<std::int64_t>{0}},
       {"nanodet_reg_max", std::int64_t{10}},
       {"nanodet_center_offset", 0.5},
   };

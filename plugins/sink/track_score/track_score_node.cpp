@@ -23,7 +23,7 @@ NodeDescriptor TrackScoreNode::describe() {
       .input(kTracks, "fused tracks of the robots, by stamp.robot_id of their producer (queue, fan-in)")
       .optional_input(kDetections, "detector outputs of the robots, for NND (queue, fan-in)")
       .input(kTruth, "the simulator's truth")
-      .param({"skip_s", ParamType::kDouble, 0.0, 0.0, 1e9, {}, {}, "ignore track estimates before this time, s"})
+      .param(ParamSpec::Double("skip_s").def(0.0).range(0.0, 1e9).doc("ignore track estimates before this time, s"))
       .param(param_double("false_track_distance_m", 2.0, 0.0, 1e6,
                  "a track confirmed farther than this from the truth is a false track, m"))
       .param(param_double("reacquire_after_s", -1.0, -1.0, 1e9,

@@ -44,15 +44,19 @@ NodeDescriptor VideoWriterNode::describe() {
       .optional_input(kPose, "the robots' self-poses, to project the track (queue)")
       .optional_input(kCamera, "the intrinsics and mount the frames were taken with (queue)")
       .optional_input(kBias, "the robots' self-position offsets; the pose used is position - offset")
-      .param(param_string("path", "video", {}, "output folder (created); files robot<id>.avi or robot<id>/*.png"))
-      .param(param_string("format", "avi", {"avi", "png"}, "avi: MJPG video; png: numbered PNG files"))
-      .param(param_double("fps", 10.0, 0.1, 1000.0, "frame rate written into the video, Hz"))
-      .param(param_double("scale", 1.0, 0.05, 4.0, "output size as a fraction of the frame size"))
-      .param(param_double("k_sigma", 3.0, 0.1, 20.0, "the track ellipse's size in standard deviations"))
-      .param(param_double("max_delay_ms", 2000.0, 0.0, 1e7,
-                          "a frame waits this long for its detections before it is drawn as skipped, ms"))
-      .param(param_int("every_n", 1, 1, 1e6, "write every n-th frame of each robot"))
-      .param(param_int("max_frames", 0, 0, 1e9, "write at most this many frames per robot (0: no limit)"));
+      .param(ParamSpec::String("path").def("video")
+          .doc("output folder (created); files robot<id>.avi or robot<id>/*.png"))
+      .param(ParamSpec::String("format").def("avi").one_of({"avi", "png"})
+          .doc("avi: MJPG video; png: numbered PNG files"))
+      .param(ParamSpec::Double("fps").def(10.0).range(0.1, 1000.0).doc("frame rate written into the video, Hz"))
+      .param(ParamSpec::Double("scale").def(1.0).range(0.05, 4.0).doc("output size as a fraction of the frame size"))
+      .param(ParamSpec::Double("k_sigma").def(3.0).range(0.1, 20.0)
+          .doc("the track ellipse's size in standard deviations"))
+      .param(ParamSpec::Double("max_delay_ms").def(2000.0).range(0.0, 1e7)
+          .doc("a frame waits this long for its detections before it is drawn as skipped, ms"))
+      .param(ParamSpec::Int("every_n").def(1).range(1, 1e6).doc("write every n-th frame of each robot"))
+      .param(ParamSpec::Int("max_frames").def(0).range(0, 1e9)
+          .doc("write at most this many frames per robot (0: no limit)"));
 }
 
 Status VideoWriterNode::open(const Params& p, const NodeContext&) {

@@ -62,29 +62,35 @@ NodeDescriptor DdsBridgeNode<Message>::describe_as(const char* type_name, const 
                             "Realtime mode; set tick_hz (how often it takes received samples).")
       .optional_input(kIn, "this robot's packets to publish (policy: queue, accept: own)")
       .output(kOut, "teammates' packets, original stamps, in arrival order")
-      .param(param_int("domain_id", 0, 0, 230, "DDS domain id"))
-      .param(param_string("team", "mcdt", {}, "team name: the DDS partition; other teams are not seen"))
-      .param(param_string("topic", topic, {}, "DDS topic name"))
-      .param(param_string("reliability", "best_effort", {"best_effort", "reliable"},
-                          "best_effort: a late sample is worth less than the next one; reliable: resent until acknowledged"))
-      .param(param_int("history_depth", history_depth, 1, 10000, "KEEP_LAST depth per sending robot"))
-      .param(param_string("network", "loopback", {"loopback", "system"},
-                          "loopback: 127.0.0.1 only, no multicast; system: Cyclone's config ($CYCLONEDDS_URI)"))
-      .param(param_int("max_participants", 32, 1, 120, "loopback: DDS participants on the host discovery probes"))
-      .param({"robot_ids", ParamType::kDoubleList, std::vector<double>{}, 1.0, 4294967295.0, {}, {},
-              "teammates' robot ids accepted (empty: any id but our own)"})
-      .param(param_int("max_measurements", 32, 0, 100000, "larger samples are rejected as oversized"))
-      .param(param_double("max_time_difference_s", 60.0, 0.0, 1e6,
-                          "stamps further than this from our clock are malformed (0: unchecked), s"))
-      .param(param_double("loss", 0.0, 0.0, 1.0, "fault model: probability a received sample is dropped"))
-      .param(param_double("latency_ms", 0.0, 0.0, 60000.0, "fault model: added delay of received samples, ms"))
-      .param(param_double("jitter_ms", 0.0, 0.0, 60000.0, "fault model: stddev of an extra half-normal delay, ms"))
-      .param(param_double("clock_offset_ms", 0.0, -1e6, 1e6,
-                          "fault injection: error added to this robot's clock on outgoing stamps, ms"))
-      .param(param_string("stats_file", "", {}, "write the counters as JSON here at the end (empty: no)"))
-      .param(param_string("security", "", {},
-                          "DDS Security: directory from scripts/make_dds_security.sh; this robot authenticates "
-                          "as robot<id> (empty: no security)"));
+      .param(ParamSpec::Int("domain_id").def(0).range(0, 230).doc("DDS domain id"))
+      .param(ParamSpec::String("team").def("mcdt").doc("team name: the DDS partition; other teams are not seen"))
+      .param(ParamSpec::String("topic").def(topic).doc("DDS topic name"))
+      .param(ParamSpec::String("reliability").def("best_effort").one_of({"best_effort", "reliable"})
+          .doc("best_effort: a late sample is worth less than the next one; reliable: resent until acknowledged"))
+      .param(ParamSpec::Int("history_depth").def(history_depth).range(1, 10000)
+          .doc("KEEP_LAST depth per sending robot"))
+      .param(ParamSpec::String("network").def("loopback").one_of({"loopback", "system"})
+          .doc("loopback: 127.0.0.1 only, no multicast; system: Cyclone's config ($CYCLONEDDS_URI)"))
+      .param(ParamSpec::Int("max_participants").def(32).range(1, 120)
+          .doc("loopback: DDS participants on the host discovery probes"))
+      .param(ParamSpec::DoubleList("robot_ids").def(std::vector<double>{}).range(1.0, 4294967295.0)
+          .doc("teammates' robot ids accepted (empty: any id but our own)"))
+      .param(ParamSpec::Int("max_measurements").def(32).range(0, 100000)
+          .doc("larger samples are rejected as oversized"))
+      .param(ParamSpec::Double("max_time_difference_s").def(60.0).range(0.0, 1e6)
+          .doc("stamps further than this from our clock are malformed (0: unchecked), s"))
+      .param(ParamSpec::Double("loss").def(0.0).range(0.0, 1.0)
+          .doc("fault model: probability a received sample is dropped"))
+      .param(ParamSpec::Double("latency_ms").def(0.0).range(0.0, 60000.0)
+          .doc("fault model: added delay of received samples, ms"))
+      .param(ParamSpec::Double("jitter_ms").def(0.0).range(0.0, 60000.0)
+          .doc("fault model: stddev of an extra half-normal delay, ms"))
+      .param(ParamSpec::Double("clock_offset_ms").def(0.0).range(-1e6, 1e6)
+          .doc("fault injection: error added to this robot's clock on outgoing stamps, ms"))
+      .param(ParamSpec::String("stats_file").def("").doc("write the counters as JSON here at the end (empty: no)"))
+      .param(ParamSpec::String("security").def("")
+          .doc("DDS Security: directory from scripts/make_dds_security.sh; this robot authenticates "
+               "as robot<id> (empty: no security)"));
 }
 
 template <class Message>

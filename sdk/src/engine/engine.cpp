@@ -41,13 +41,20 @@ Status with_diagnostics(const Status& st, const Diagnostics& diags) {
 Result<std::unique_ptr<Engine>> Engine::from_spec(PipelineSpec spec, std::shared_ptr<PluginRegistry> registry,
                                                   EngineOptions options) {
   if (!registry) return InvalidArgument("Engine::from_spec: the plugin registry is null");
-  if (options.mode) spec.mode = *options.mode;
-  if (options.seed) spec.seed = *options.seed;
-  if (options.duration) spec.duration = *options.duration;
   Diagnostics diags;
-  Status st = validate_spec(spec, *registry, diags);
-  if (!st.ok()) return with_diagnostics(st, diags);
-  auto rt = engine_detail::Runtime::build(std::move(spec), std::move(registry));
+  auto pipeline = validate_pipeline(std::move(spec), *registry, diags);
+  if (!pipeline) return with_diagnostics(pipeline.status(), diags);
+  return from_spec(std::move(*pipeline), std::move(registry), std::move(options));
+}
+
+Result<std::unique_ptr<Engine>> Engine::from_spec(ValidatedPipeline pipeline, std::shared_ptr<PluginRegistry> registry,
+                                                  EngineOptions options) {
+  if (!registry) return InvalidArgument("Engine::from_spec: the plugin registry is null");
+  if (options.mode) pipeline.set_mode(*options.mode);
+  if (options.seed) pipeline.set_seed(*options.seed);
+  if (options.duration)
+    if (Status st = pipeline.set_duration(*options.duration); !st.ok()) return st.with_context("EngineOptions");
+  auto rt = engine_detail::Runtime::build(std::move(pipeline).release(), std::move(registry));
   if (!rt) return rt.status();
   auto impl = std::make_unique<Impl>();
   impl->rt = std::move(*rt);

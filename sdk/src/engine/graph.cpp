@@ -1,4 +1,4 @@
-// Graph::build: a validated PipelineSpec resolved to indices. validate_spec() has already
+// Graph::build: a validated PipelineSpec resolved to indices. validate_pipeline() has already
 // reported every user error with its file:line; what it guarantees is asserted here.
 
 #include "engine/graph.hpp"
@@ -13,7 +13,7 @@ namespace mcdt::engine_detail {
 namespace {
 
 /// An invariant of a validated spec does not hold: a bug in the caller (a spec that did
-/// not go through validate_spec) or in the validator, never a user error.
+/// not go through validate_pipeline) or in the validator, never a user error.
 void require(bool holds, const std::string& what) {
   if (holds) return;
   std::fprintf(stderr, "mcdt engine: the validated pipeline breaks an invariant: %s\n", what.c_str());

@@ -74,7 +74,7 @@ struct ExecutorDef {
 class Graph {
  public:
   /// Resolves `spec` against the descriptors of `registry`. The spec must have passed
-  /// validate_spec(): a broken invariant (unknown node type, port or executor) is a bug of
+  /// validate_pipeline(): a broken invariant (unknown node type, port or executor) is a bug of
   /// the caller and aborts with a message naming it.
   static Graph build(const PipelineSpec& spec, const PluginRegistry& registry);
 

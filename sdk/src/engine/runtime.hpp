@@ -17,7 +17,7 @@ namespace mcdt::engine_detail {
 
 class Runtime {
  public:
-  /// `spec` must have passed validate_spec() against `registry`.
+  /// `spec` must have passed validate_pipeline() against `registry`.
   static Result<std::unique_ptr<Runtime>> build(PipelineSpec spec, std::shared_ptr<PluginRegistry> registry);
   ~Runtime();
   Runtime(const Runtime&) = delete;
