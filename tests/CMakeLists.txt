@@ -21,3 +21,12 @@ foreach(_list ${_test_lists})
   get_filename_component(_dir ${_list} DIRECTORY)
   add_subdirectory(${_dir})
 endforeach()
+
+# Issue 9's size rule as a test: no file in sdk/src over 500 lines, no function in
+# sdk/src/config or sdk/src/engine over 80 (scripts/check_sizes.py says how it counts).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME SourceSizes.SdkFilesAndFunctionsWithinLimits
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

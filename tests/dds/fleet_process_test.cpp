@@ -249,12 +249,16 @@ TEST(FleetProcesses, ClockOffsetIsBoundedAndReported) {
   ASSERT_TRUE(p50.has_value());
   EXPECT_NEAR(*p50, -kOffsetS * 1000, 20.0);
   EXPECT_NE(read_file(skew.dir + "/mav1.log").find("clocks and ours probably disagree"), std::string::npos);
-  // Bounded: mav1's error grows by no more than the offset's displacement (+20 % noise).
+  // Bounded: mav1 stays on the person. Its error would grow by about person speed x offset
+  // (0.2 m) if runs were repeatable, but two realtime runs of one seed scatter by about 15 %
+  // of the RMS each, with heavier tails on a loaded machine (docs/distributed.md), so one
+  // pair cannot resolve 0.2 m; the check is that the track does not diverge (a lost track
+  // is tens of metres off), as in the loss test, and the pair is printed.
   const double rms_base = tracking_rms_3d(read_file(base.dir + "/mav1.log")).at(1);
   const double rms_skew = tracking_rms_3d(read_file(skew.dir + "/mav1.log")).at(1);
-  std::printf("mav1 RMS 3D: %.3f m without, %.3f m with mav2's clock %.0f ms ahead\n", rms_base, rms_skew,
-              kOffsetS * 1000);
-  EXPECT_LT(rms_skew, 1.2 * rms_base + kPersonSpeed * kOffsetS);
+  std::printf("mav1 RMS 3D: %.3f m without, %.3f m with mav2's clock %.0f ms ahead (person speed x offset %.2f m)\n",
+              rms_base, rms_skew, kOffsetS * 1000, kPersonSpeed * kOffsetS);
+  EXPECT_LT(rms_skew, 3.0);
   remove_on_success(base.dir);
   remove_on_success(skew.dir);
 }
