@@ -1,2 +1,2 @@
-mcdt_add_gtest(mcdt_config_tests SOURCES config_test.cpp params_test.cpp)
+mcdt_add_gtest(mcdt_config_tests SOURCES config_test.cpp overrides_test.cpp params_test.cpp)
 add_dependencies(mcdt_config_tests mcdt_test_plugins)
